@@ -1,5 +1,6 @@
 // Timing of the adamczyk_goldstein supersonic cascade model: one converged
-// evaluation at the default tolerance and one at a fixed, short image window.
+// evaluation at the default tolerance, one solve at the base discretisation,
+// and the earlier windowed image sum at fixed window lengths.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -27,8 +28,22 @@ void BM_EvaluateConverged(benchmark::State& state) {
 }
 BENCHMARK(BM_EvaluateConverged)->Arg(4)->Arg(6)->Unit(benchmark::kMillisecond);
 
+// One solve at the base discretisation (contour far-image sum), no error estimate.
+void BM_EvaluateBaseResolution(benchmark::State& state) {
+  astromic::supersonic::Resolution r;
+  r.nodes_per_panel = 6;
+  r.max_panel_length = 0.7;
+  r.contour_nodes = 8;
+  const astromic::AeroCase c = paper_tip_case();
+  for (auto _ : state)
+    benchmark::DoNotOptimize(astromic::supersonic::SupersonicCascade::evaluate_at(c, r));
+}
+BENCHMARK(BM_EvaluateBaseResolution)->Unit(benchmark::kMicrosecond);
+
+// The earlier method (all images in physical space, windowed), for comparison.
 void BM_EvaluateFixedWindow(benchmark::State& state) {
   astromic::supersonic::Resolution r;
+  r.image_sum = astromic::supersonic::ImageSum::windowed;
   r.images = static_cast<int>(state.range(0));
   const astromic::AeroCase c = paper_tip_case();
   for (auto _ : state)

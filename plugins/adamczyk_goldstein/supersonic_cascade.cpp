@@ -16,6 +16,8 @@
 #include <astromic/errors.hpp>
 #include <cmath>
 #include <complex>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <vector>
 
@@ -24,7 +26,7 @@ namespace {
 
 using Complex = std::complex<double>;
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kMaxNodes = 24;
+constexpr int kMaxNodes = 32;
 
 struct GaussRule {
   std::vector<double> t, w;  // on [-1, 1]
@@ -163,6 +165,13 @@ double j1_over_z(double z) {
 
 // H(r) = (i k + d/dr) [e^{-i nu r} J0(lambda r)]: the pressure kernel of the
 // half-plane solution, p_upper = (a + H * a) / beta.
+// H without its phase: H(r) = e^{-i nu r} kernel_h0(r); node-to-node uses
+// factor the phase as e^{-i nu x_j} e^{i nu x_i} to keep sincos out of loops.
+Complex kernel_h0(const CascadeGeometry& g, double r) {
+  const double z = g.lambda * r;
+  return Complex(-g.lambda * bessel_j1(z), (g.k - g.nu) * bessel_j0(z));
+}
+
 Complex kernel_h(const CascadeGeometry& g, double r) {
   const double z = g.lambda * r;
   return std::polar(1.0, -g.nu * r) *
@@ -369,54 +378,303 @@ void add_point(const Mesh& mesh, Row& row, double u, Complex factor) {
   for (int k = 0; k < mesh.p(); ++k) row[mesh.panels()[pi].first + k] += factor * lag[k];
 }
 
-// Pressure-load functional: integral of Delta p f over the chord, as blade node
-// weights (Delta p = -(2/beta)(a + H*a)).
-template <class F>
-Eigen::VectorXcd load_weights(const CascadeGeometry& g, const Mesh& mesh, double h, F&& f) {
-  const GaussRule& rule = gauss(12);
-  Eigen::VectorXcd out(mesh.n_blade());
-  for (int i = 0; i < mesh.n_blade(); ++i) {
-    const double xi = mesh.x(i);
-    Complex acc = f(xi);
-    const int pieces = std::max(1, static_cast<int>(std::ceil((2.0 - xi) / h)));
-    const double len = (2.0 - xi) / pieces;
-    for (int j = 0; j < pieces; ++j) {
-      const double a = xi + j * len;
-      for (int m = 0; m < 12; ++m) {
-        const double x = a + 0.5 * len * (1.0 + rule.t[m]);
-        acc += 0.5 * len * rule.w[m] * f(x) * kernel_h(g, x - xi);
-      }
-    }
-    out[i] = -(2.0 / g.beta) * mesh.w(i) * acc;
-  }
-  return out;
-}
-
 double scaled_panel_length(const CascadeGeometry& g, double h0) {
   const double omega_max = g.nu + g.lambda;
   return h0 / std::max(1.0, omega_max / 3.0);
 }
 
+// ---------------------------------------------------------------------------
+// Far upstream images by a contour integral (docs/theory/adamczyk-goldstein.md,
+// section 2, "Far images"). Sheet -q's downwash on blade 0 is the inverse
+// Laplace transform of abar(s) e^{-beta q d S(s)} e^{s q e}, with the sheet's
+// whole downwash (blade and wake) abar = beta S pbar / (s + i k) in terms of
+// its blade pressure p. Summed over q > Q0 the images form the geometric
+// series z^{Q0+1} / (1 - z), z = e^{-i sigma + s e - beta d S}. Outside the
+// band |Im s + nu| < omega* the Bromwich line can be moved to Re s -> -inf
+// (no singularities there; the integrand decays like
+// e^{Re s ((Q0+1) delta_minus + x - xi)}), so the contour is a short vertical
+// segment right of the band's singularities plus two horizontal rays.
+
+// S(s) = sqrt((s + i nu)^2 + lambda^2), the branch ~ s + i nu for Re s -> +inf,
+// cuts running left from s = i(-nu +- lambda) (clear of the contour).
+Complex root_s(const CascadeGeometry& g, Complex s) {
+  const Complex a = s + Complex(0.0, g.nu);
+  return std::sqrt(a + Complex(0.0, g.lambda)) * std::sqrt(a - Complex(0.0, g.lambda));
+}
+
+struct ContourNode {
+  Complex s;       // point on the contour
+  Complex weight;  // quadrature weight including ds / (2 pi i) and the kernel
+  int kind;        // 0 vertical segment, 1 upper ray, 2 lower ray, 3 other
+};
+
+// Geometric grading toward both ends of [a, b] (near-singular corners).
+void graded_panels(double a, double b, int levels, bool grade_a, bool grade_b,
+                   std::vector<std::pair<double, double>>& out) {
+  std::vector<double> cuts = {0.0, 1.0};
+  double f = 0.5;
+  for (int l = 0; l < levels; ++l, f *= 0.5) {
+    if (grade_a) cuts.push_back(f * (grade_b ? 0.5 : 1.0));
+    if (grade_b) cuts.push_back(1.0 - f * (grade_a ? 0.5 : 1.0));
+  }
+  if (grade_a && grade_b) cuts.push_back(0.5);
+  std::sort(cuts.begin(), cuts.end());
+  cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+  for (std::size_t i = 0; i + 1 < cuts.size(); ++i)
+    out.push_back({a + (b - a) * cuts[i], a + (b - a) * cuts[i + 1]});
+}
+
+struct FarImages {
+  int first_far = 1;         // Q0 + 1
+  int chebyshev_points = 0;  // samples of the far kernel on [-2, 2]
+  double eps = 0.0;          // Re s of the vertical segment
+  std::vector<ContourNode> nodes;
+};
+
+FarImages far_image_contour(const CascadeGeometry& g, const Resolution& res) {
+  FarImages out;
+  const double dm = g.delta_minus;
+  const int q0 = std::max(0, static_cast<int>(std::ceil((2.0 + res.far_decay) / dm - 1e-12)) - 1);
+  out.first_far = q0 + 1;
+  const double rate = out.first_far * dm - 2.0;  // slowest decay along the rays
+  // Enough samples for the kernel's oscillation (wavenumbers up to
+  // nu + omega*) over the length 4 and for its nearest singularity, at
+  // distance `rate` beyond r = -2.
+  const double root0 = std::sqrt(g.e * g.e - g.beta * g.beta * g.d * g.d);
+  const double w_max = g.nu + g.lambda * g.e / root0;
+  const double bernstein = 1.0 + 0.5 * rate + std::sqrt(rate + 0.25 * rate * rate);
+  out.chebyshev_points =
+      std::clamp(static_cast<int>(std::ceil(2.0 * w_max + 36.0 / std::log(bernstein))), 12, 96);
+  const double root = std::sqrt(g.e * g.e - g.beta * g.beta * g.d * g.d);
+  const double omega_star = g.lambda * g.e / root;
+  // Right of this, |z| may exceed 1 inside the band (cascade poles).
+  // Cascade poles z = 1 solve beta d S = s e - i sigma_m, sigma_m = sigma + 2 pi m;
+  // squared, A s^2 + B s + C = 0. Those inside the band either sit on the
+  // axis (cut-on; the radiation condition puts them left of the contour) or
+  // at Re s > 0 (cut-off; right of it). The vertical segment runs halfway
+  // between the axis and the nearest right pole (at most eps_max / 2, where
+  // |z| = 1 at the band's centre).
+  const double eps_max = g.lambda * g.beta * g.d / root;
+  const double lo_band = -g.nu - omega_star, hi_band = -g.nu + omega_star;
+  const Complex minus_i_sigma(0.0, -g.sigma);
+  struct Pole {
+    Complex s;
+  };
+  std::vector<Pole> poles;
+  {
+    const double bd2 = g.beta * g.beta * g.d * g.d;
+    const double a = bd2 - g.e * g.e;
+    const double lo_w = lo_band - 2.0 * eps_max, hi_w = hi_band + 2.0 * eps_max;
+    // Im s of a root lies between 0 and 2 (nu bd2 + e sigma_m) / |a|, so only
+    // sigma_m up to about |a| (|lo_w| + |hi_w|) / e matter.
+    const double span = (std::abs(a) * (std::abs(lo_w) + std::abs(hi_w)) + g.nu * bd2) / g.e;
+    const int m_hi = static_cast<int>(std::ceil((span + std::abs(g.sigma)) / (2.0 * kPi))) + 3;
+    const int m_lo = -m_hi;
+    for (int m = m_lo; m <= m_hi; ++m) {
+      const double sm = g.sigma + 2.0 * kPi * m;
+      const Complex b(0.0, 2.0 * (g.nu * bd2 + g.e * sm));
+      const double c = sm * sm - g.d * g.d * g.k * g.k * g.mach * g.mach;
+      const Complex disc = std::sqrt(b * b - 4.0 * a * c);
+      for (double sign : {-1.0, 1.0}) {
+        const Complex root_m = (-b + sign * disc) / (2.0 * a);
+        if (root_m.imag() < lo_w || root_m.imag() > hi_w) continue;
+        const Complex log_z = minus_i_sigma + root_m * g.e - g.beta * g.d * root_s(g, root_m);
+        if (std::abs(std::exp(log_z) - 1.0) > 1e-6) continue;  // root of the other branch
+        poles.push_back({root_m});
+      }
+    }
+  }
+  // Right-type poles (Re s > 0) inside the central region must stay right of
+  // the vertical segment: it runs halfway between them and the axis.
+  double eps = 0.5 * eps_max;
+  for (int pass = 0; pass < 4; ++pass)
+    for (const Pole& pl : poles) {
+      const double x = pl.s.real(), y = pl.s.imag();
+      if (x > 1e-9 && x < y - lo_band + 1e-12 && x < hi_band - y + 1e-12)
+        eps = std::min(eps, 0.5 * x);
+    }
+  out.eps = eps;
+  auto kernel = [&](Complex s) {
+    const Complex S = root_s(g, s);
+    const Complex log_z = minus_i_sigma + s * g.e - g.beta * g.d * S;
+    const Complex z = std::exp(log_z);
+    return g.beta * S / (s + Complex(0.0, g.k)) * std::exp(double(out.first_far) * log_z) /
+           (1.0 - z);
+  };
+
+  // Points near which the integrand is nearly singular: branch points,
+  // vortical pole, cascade poles.
+  std::vector<Complex> singular = {Complex(0.0, -g.nu - g.lambda), Complex(0.0, -g.k),
+                                   Complex(0.0, -g.nu + g.lambda)};
+  for (const Pole& pl : poles) singular.push_back(pl.s);
+
+  const GaussRule& rule = gauss(res.contour_nodes);
+  const int n = res.contour_nodes;
+  const Complex inv_2pi_i = 1.0 / Complex(0.0, 2.0 * kPi);
+  auto add_panel = [&](Complex a, Complex b, int kind) {
+    const Complex half = 0.5 * (b - a), mid = 0.5 * (a + b);
+    for (int m = 0; m < n; ++m) {
+      const Complex s = mid + half * rule.t[m];
+      out.nodes.push_back({s, inv_2pi_i * half * rule.w[m] * kernel(s), kind});
+    }
+  };
+  // A straight piece a -> b, split where singular points project onto it and
+  // graded geometrically toward each split down to the point's distance.
+  auto add_segment = [&](Complex a, Complex b, int kind) {
+    const double len = std::abs(b - a);
+    if (len <= 1e-14) return;
+    const Complex dir = (b - a) / len;
+    std::vector<std::pair<double, double>> cuts = {{0.0, 1e300}, {len, 1e300}};
+    for (Complex p : singular) {
+      const Complex rel = (p - a) * std::conj(dir);
+      double u = rel.real(), dist = std::abs(rel.imag());
+      if (u < 0.0) {
+        dist = std::abs(p - a);
+        u = 0.0;
+      } else if (u > len) {
+        dist = std::abs(p - b);
+        u = len;
+      }
+      if (dist < len) cuts.push_back({u, std::max(dist, 1e-6 * len)});
+    }
+    std::sort(cuts.begin(), cuts.end());
+    // Merge coincident cuts, keeping the smaller scale.
+    std::vector<std::pair<double, double>> merged;
+    for (auto c : cuts) {
+      if (!merged.empty() && c.first - merged.back().first < 1e-12 * len)
+        merged.back().second = std::min(merged.back().second, c.second);
+      else
+        merged.push_back(c);
+    }
+    for (std::size_t i = 0; i + 1 < merged.size(); ++i) {
+      const double ua = merged[i].first, ub = merged[i + 1].first, mid = 0.5 * (ua + ub);
+      const double hl = 0.5 * (ub - ua);
+      auto depth = [&](double scale) {
+        return scale >= 1e299
+                   ? 0
+                   : std::clamp(static_cast<int>(std::ceil(std::log2(hl / scale))), 0, 40);
+      };
+      std::vector<std::pair<double, double>> sub;
+      const int la = depth(merged[i].second), lb = depth(merged[i + 1].second);
+      graded_panels(ua, mid, la, la > 0, false, sub);
+      graded_panels(mid, ub, lb, false, lb > 0, sub);
+      for (auto [x0, x1] : sub) add_panel(a + x0 * dir, a + x1 * dir, kind);
+    }
+  };
+  // Corner crossings. Near a resonance two poles approach each corner
+  // s* = i omega_+-; the contour must pass between them, the right-type one
+  // (Re s > 0, or on the axis outside the band) to its right. It crosses at
+  // their midpoint, perpendicular to the line joining them; with no such
+  // pair close by, at s* at 45 degrees.
+  auto crossing = [&](double w0, bool upper, Complex& centre, Complex& dir) {
+    centre = Complex(0.0, w0);
+    dir = upper ? Complex(-1.0, 1.0) / std::sqrt(2.0) : Complex(1.0, 1.0) / std::sqrt(2.0);
+    const Pole* right = nullptr;
+    const Pole* left = nullptr;
+    double dr = 1e300, dl = 1e300;
+    for (const Pole& pl : poles) {
+      const double dist = std::abs(pl.s - centre);
+      if (dist > 2.0 * eps) continue;
+      const bool outside = upper ? pl.s.imag() > w0 : pl.s.imag() < w0;
+      const bool right_type = pl.s.real() > 1e-9 || (std::abs(pl.s.real()) <= 1e-9 && outside);
+      if (right_type && dist < dr) dr = dist, right = &pl;
+      if (!right_type && dist < dl) dl = dist, left = &pl;
+    }
+    if (right == nullptr || left == nullptr) return;
+    centre = 0.5 * (right->s + left->s);
+    const Complex sep = right->s - left->s;
+    // Travel direction with `right` on the right: rotate sep by +90 degrees.
+    dir = Complex(0.0, 1.0) * sep / std::abs(sep);
+    if (upper ? dir.real() > 0.0 : dir.real() < 0.0) dir = -dir;  // keep it heading left/right
+  };
+  Complex c_lo, d_lo, c_hi, d_hi;
+  crossing(lo_band, false, c_lo, d_lo);
+  crossing(hi_band, true, c_hi, d_hi);
+  const Complex v0(eps, lo_band + eps), v1(eps, hi_band - eps);
+  const Complex l0(-eps, lo_band - eps), u0(-eps, hi_band + eps);
+  // Lower ray (-inf -> l0), lower crossing, vertical, upper crossing, upper ray (u0 -> -inf).
+  const double big_t = 1.0 / rate;
+  auto add_ray = [&](Complex start, bool leftward) {
+    // Geometric panels from t = big_t until e^{-rate t} is negligible.
+    if (leftward) {
+      add_segment(start, start - big_t, 1);
+      for (double a = big_t; a * rate < 38.0; a *= 2.0) add_panel(start - a, start - 2.0 * a, 1);
+    } else {
+      for (double a = big_t; a * rate < 38.0; a *= 2.0) add_panel(start - 2.0 * a, start - a, 2);
+      add_segment(start - big_t, start, 2);
+    }
+  };
+  add_ray(l0, false);
+  add_segment(l0, c_lo - eps * d_lo, 3);
+  add_segment(c_lo - eps * d_lo, c_lo + eps * d_lo, 3);
+  add_segment(c_lo + eps * d_lo, v0, 3);
+  add_segment(v0, v1, 0);
+  add_segment(v1, c_hi - eps * d_hi, 3);
+  add_segment(c_hi - eps * d_hi, c_hi + eps * d_hi, 3);
+  add_segment(c_hi + eps * d_hi, u0, 3);
+  add_ray(u0, true);
+  return out;
+}
+
 struct Discrete {
   Mesh mesh;
-  Eigen::VectorXcd a_plunge, a_pitch;
+  Eigen::VectorXcd p_plunge, p_pitch;  // own upper-surface pressure at the blade nodes
 };
+
+// Blade pressure from the emitted downwash, p = (a + H * a) / beta, as a
+// matrix on the blade nodes (Nystrom on full panels, Lagrange on the partial one).
+Eigen::MatrixXcd pressure_matrix(const CascadeGeometry& g, const Mesh& mesh) {
+  const int nb = mesh.n_blade(), p = mesh.p();
+  Eigen::MatrixXcd to_p = Eigen::MatrixXcd::Identity(nb, nb);
+  std::vector<Complex> phase_in(nb);
+  for (int j = 0; j < nb; ++j) phase_in[j] = mesh.w(j) * std::polar(1.0, g.nu * mesh.x(j));
+  const GaussRule& rule = mesh.rule();
+  double lag[kMaxNodes];
+  for (int i = 0; i < nb; ++i) {
+    const double xi = mesh.x(i);
+    const Complex phase_out = std::polar(1.0, -g.nu * xi);
+    const int last = mesh.find_panel(xi);
+    const Panel& pn = mesh.panels()[last];
+    for (int j = 0; j < pn.first; ++j)
+      to_p(i, j) += phase_out * phase_in[j] * kernel_h0(g, xi - mesh.x(j));
+    for (int m = 0; m < p; ++m) {
+      const double t = 0.5 * (pn.a + xi) + 0.5 * (xi - pn.a) * rule.t[m];
+      const Complex v = 0.5 * (xi - pn.a) * rule.w[m] * kernel_h(g, xi - t);
+      mesh.lagrange(last, t, lag);
+      for (int k = 0; k < p; ++k) to_p(i, pn.first + k) += v * lag[k];
+    }
+  }
+  return to_p / g.beta;
+}
 
 Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
   const double h = scaled_panel_length(g, res.max_panel_length);
-  const int n_img = isolated ? 0 : res.images;
-  const double wake_end = isolated ? 2.0 : 2.0 + n_img * g.delta_minus + 1e-9;
+  const bool contour = res.image_sum == ImageSum::contour;
+  FarImages far;
+  if (contour && !isolated) far = far_image_contour(g, res);
+  // Windowed: images 1..N-1 with weights; contour: images 1..Q0 in full.
+  const int n_img = isolated ? 0 : (contour ? far.first_far : res.images);
+  // Sheet -q is needed on blade 0 up to x = 2 + q delta_minus.
+  const int deepest = contour ? n_img - 1 : n_img;
+  const double wake_end = isolated ? 2.0 : 2.0 + deepest * g.delta_minus + 1e-9;
   Mesh mesh(isolated ? std::vector<double>{0.0, 2.0} : breakpoints(g, 1e-9), h, wake_end,
             res.nodes_per_panel);
   const int nb = mesh.n_blade(), nt = mesh.n_total();
   const int p = mesh.p();
+  if (std::getenv("AG_DEBUG"))
+    std::fprintf(stderr, "nb %d nt %d panels %zu far nodes %zu Q0 %d\n", nb, nt,
+                 mesh.panels().size(), far.nodes.size(), far.first_far - 1);
 
   Eigen::VectorXcd w_plunge(nb), w_pitch(nb);
   for (int i = 0; i < nb; ++i) {
     w_plunge[i] = Complex(0.0, -g.k);
     w_pitch[i] = Complex(-1.0, -g.k * (mesh.x(i) - g.pivot_x));
   }
-  if (isolated) return {std::move(mesh), w_plunge, w_pitch};
+  const Eigen::MatrixXcd to_p = pressure_matrix(g, mesh);
+  if (isolated) {
+    Eigen::VectorXcd pp = to_p * w_plunge, pa = to_p * w_pitch;
+    return {std::move(mesh), pp, pa};
+  }
 
   // Wake: a_j + int_0^{x_j} a H(x_j - xi) dxi = 0, marched panel by panel.
   Eigen::MatrixXcd all(nt, nb);  // node values in terms of blade unknowns
@@ -424,6 +682,8 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
   all.topRows(nb).setIdentity();
   const auto& panels = mesh.panels();
   const GaussRule& rule = mesh.rule();
+  std::vector<Complex> phase_in(nt);  // w_i e^{i nu x_i}
+  for (int i = 0; i < nt; ++i) phase_in[i] = mesh.w(i) * std::polar(1.0, g.nu * mesh.x(i));
   for (std::size_t pi = mesh.n_blade_panels(); pi < panels.size(); ++pi) {
     const Panel& pn = panels[pi];
     const int first = pn.first;
@@ -432,7 +692,9 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
     double lag[kMaxNodes];
     for (int j = 0; j < p; ++j) {
       const double xj = mesh.x(first + j);
-      for (int i = 0; i < first; ++i) b(j, i) = mesh.w(i) * kernel_h(g, xj - mesh.x(i));
+      const Complex phase_out = std::polar(1.0, -g.nu * xj);
+      for (int i = 0; i < first; ++i)
+        b(j, i) = phase_out * phase_in[i] * kernel_h0(g, xj - mesh.x(i));
       for (int m = 0; m < p; ++m) {
         const double t = 0.5 * (pn.a + xj) + 0.5 * (xj - pn.a) * rule.t[m];
         const Complex v = 0.5 * (xj - pn.a) * rule.w[m] * kernel_h(g, xj - t);
@@ -447,7 +709,11 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
   // phase e^{-i nu (X - xi)} is split so the inner loop is real Bessel work.
   std::vector<Complex> node_phase(nt);
   for (int j = 0; j < nt; ++j) node_phase[j] = mesh.w(j) * std::polar(1.0, g.nu * mesh.x(j));
-  const std::vector<double> win = window_weights(n_img, image_margin(g));
+  std::vector<double> win;
+  if (contour)
+    win.assign(static_cast<std::size_t>(n_img) + 1, 1.0);
+  else
+    win = window_weights(n_img, image_margin(g));
   Eigen::MatrixXcd inter(nb, nt);
   inter.setZero();
   Row row = Row::Zero(nt);
@@ -487,20 +753,91 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
     inter.row(i) = row;
   }
   Eigen::MatrixXcd system = inter * all;
+  if (contour) {
+    // The far kernel K_far(r), r = x - xi in [-2, 2], is analytic there (the
+    // far images' Mach lines strike upstream of r = -2 - rate), so it is
+    // sampled at Chebyshev points and interpolated to the node pairs.
+    const int nc = far.chebyshev_points;
+    std::vector<double> rc(nc), bw(nc);
+    std::vector<Complex> kc(nc, Complex(0.0, 0.0));
+    for (int c = 0; c < nc; ++c) {
+      const double th = kPi * (c + 0.5) / nc;
+      rc[c] = 2.0 * std::cos(th);
+      bw[c] = (c % 2 == 0 ? 1.0 : -1.0) * std::sin(th);
+    }
+    // e^{s r}: on the vertical segment Re s is fixed, on each ray Im s is, so
+    // one factor is shared and the other is a real exponential or a sincos.
+    if (std::getenv("AG_DEBUG")) {
+      Complex part[4] = {};
+      double zmax = 0.0;
+      for (const ContourNode& node : far.nodes) {
+        part[node.kind] += node.weight * std::exp(node.s * 0.5);
+        const Complex S = root_s(g, node.s);
+        zmax = std::max(zmax,
+                        std::abs(std::exp(Complex(0, -g.sigma) + node.s * g.e - g.beta * g.d * S)));
+      }
+      std::fprintf(stderr,
+                   "K(0.5) parts: %.8f %.8f | %.8f %.8f | %.8f %.8f | %.8f %.8f  max|z| %.4f\n",
+                   part[0].real(), part[0].imag(), part[1].real(), part[1].imag(), part[2].real(),
+                   part[2].imag(), part[3].real(), part[3].imag(), zmax);
+    }
+    for (int c = 0; c < nc; ++c) {
+      Complex vertical(0.0, 0.0), general(0.0, 0.0);
+      Complex ray_sum[2] = {Complex(0.0, 0.0), Complex(0.0, 0.0)};
+      double ray_im[2] = {0.0, 0.0};
+      for (const ContourNode& node : far.nodes) {
+        if (node.kind == 0) {
+          vertical += node.weight * std::polar(1.0, node.s.imag() * rc[c]);
+        } else if (node.kind == 3) {
+          general += node.weight * std::exp(node.s * rc[c]);
+        } else {
+          ray_sum[node.kind - 1] += node.weight * std::exp(node.s.real() * rc[c]);
+          ray_im[node.kind - 1] = node.s.imag();
+        }
+      }
+      kc[c] = general + std::exp(far.eps * rc[c]) * vertical +
+              std::polar(1.0, ray_im[0] * rc[c]) * ray_sum[0] +
+              std::polar(1.0, ray_im[1] * rc[c]) * ray_sum[1];
+    }
+    Eigen::MatrixXcd k_far(nb, nb);
+    for (int i = 0; i < nb; ++i) {
+      for (int j = 0; j < nb; ++j) {
+        const double r = mesh.x(i) - mesh.x(j);
+        Complex num(0.0, 0.0);
+        double den = 0.0;
+        int exact = -1;
+        for (int c = 0; c < nc; ++c) {
+          const double dr = r - rc[c];
+          if (dr == 0.0) {
+            exact = c;
+            break;
+          }
+          const double f = bw[c] / dr;
+          num += f * kc[c];
+          den += f;
+        }
+        k_far(i, j) = mesh.w(j) * (exact >= 0 ? kc[exact] : num / den);
+      }
+    }
+    system += k_far * to_p;
+  }
   system.diagonal().array() += 1.0;
   auto lu = system.partialPivLu();
-  Eigen::VectorXcd ap = lu.solve(w_plunge), aa = lu.solve(w_pitch);
-  return {std::move(mesh), ap, aa};
+  Eigen::VectorXcd pp = to_p * lu.solve(w_plunge), pa = to_p * lu.solve(w_pitch);
+  return {std::move(mesh), pp, pa};
 }
 
-AeroCoefficients loads(const CascadeGeometry& g, const Discrete& s, double h0) {
-  const double h = scaled_panel_length(g, h0);
-  const Eigen::VectorXcd lw = load_weights(g, s.mesh, h, [](double) { return 1.0; });
-  const Eigen::VectorXcd mw = load_weights(g, s.mesh, h, [&](double x) { return g.pivot_x - x; });
-  const Complex lift_h = (lw.transpose() * s.a_plunge)(0);
-  const Complex lift_a = (lw.transpose() * s.a_pitch)(0);
-  const Complex mom_h = (mw.transpose() * s.a_plunge)(0);
-  const Complex mom_a = (mw.transpose() * s.a_pitch)(0);
+AeroCoefficients loads(const CascadeGeometry& g, const Discrete& s) {
+  // Delta p = p_lower - p_upper = -2 p (the other sheets' fields are
+  // continuous across blade 0); Gauss quadrature on the blade panels.
+  Complex lift_h(0.0, 0.0), lift_a(0.0, 0.0), mom_h(0.0, 0.0), mom_a(0.0, 0.0);
+  for (int i = 0; i < s.mesh.n_blade(); ++i) {
+    const double w = -2.0 * s.mesh.w(i), arm = g.pivot_x - s.mesh.x(i);
+    lift_h += w * s.p_plunge[i];
+    lift_a += w * s.p_pitch[i];
+    mom_h += w * arm * s.p_plunge[i];
+    mom_a += w * arm * s.p_pitch[i];
+  }
   const double scale = kPi * g.k * g.k;
   AeroCoefficients out;
   out.l_hh = -lift_h / scale;
@@ -591,7 +928,7 @@ AeroCoefficients SupersonicCascade::evaluate_at(const AeroCase& c, const Resolut
   const std::string msg = check(c);
   if (!msg.empty()) throw DomainError(msg);
   const CascadeGeometry g = geometry(c);
-  return loads(g, solve(g, r, false), r.max_panel_length);
+  return loads(g, solve(g, r, false));
 }
 
 AeroCoefficients SupersonicCascade::isolated_plate(const AeroCase& c) {
@@ -599,65 +936,56 @@ AeroCoefficients SupersonicCascade::isolated_plate(const AeroCase& c) {
   if (!msg.empty()) throw DomainError(msg);
   const CascadeGeometry g = geometry(c);
   Resolution r;
-  r.nodes_per_panel = 20;
-  r.max_panel_length = 0.25;
-  return loads(g, solve(g, r, true), r.max_panel_length);
+  r.nodes_per_panel = 16;
+  r.max_panel_length = 0.5;
+  return loads(g, solve(g, r, true));
 }
 
 AeroCoefficients SupersonicCascade::evaluate(const AeroCase& c) const {
   const std::string msg = check(c);
   if (!msg.empty()) throw DomainError(msg);
   const double margin = resonance_margin(c);
-  // The image window is grown at the base discretisation until the
-  // windowed sum settles; the discretisation error is then measured once, at
-  // the last-but-one window (a short window leaves a truncation residue that
-  // is itself sensitive to the mesh, so it must not be measured earlier).
-  // The window converges like e^{-0.4 N margin} (see window_weights), so the
-  // first window is sized from the margin for about e^{-(ln(1/tol) + 3)},
-  // and then grown by 1.5 until two successive results agree.
+  // A ladder of discretisations (blade mesh and contour refined together);
+  // the last one is returned and its difference from the one before is the
+  // error estimate (both converge spectrally, so the difference bounds the
+  // coarser one's error and overstates the finer one's).
+  struct Rung {
+    int nodes;
+    double panel;
+    int contour;
+  };
+  static constexpr Rung kLadder[] = {{6, 0.7, 8}, {8, 0.5, 10}, {10, 0.35, 14}, {12, 0.25, 18}};
   const double tol = options_.tolerance;
-  const double im_margin = image_margin(geometry(c));
-  const double want = (std::log(1.0 / tol) + 3.0) / (0.4 * std::max(im_margin, 1e-12));
-  Resolution base;
-  base.nodes_per_panel = 8;
-  base.max_panel_length = 0.5;
-  const int cap =
-      margin < kNearResonanceMargin ? std::min(options_.max_images, 256) : options_.max_images;
-  base.images = std::min(cap, std::max(32, static_cast<int>(std::min(want, 1e6))));
-  AeroCoefficients prev = evaluate_at(c, base);
-  Resolution r = base;
-  double image_err = 1e300;
+  auto at = [&](const Rung& rung) {
+    Resolution r;
+    r.nodes_per_panel = rung.nodes;
+    r.max_panel_length = rung.panel;
+    r.contour_nodes = rung.contour;
+    return evaluate_at(c, r);
+  };
+  AeroCoefficients prev = at(kLadder[0]);
   AeroCoefficients cur = prev;
-  int prev_images = r.images;
-  while (true) {
-    const int next_images = std::min(cap, (3 * r.images + 1) / 2);
-    if (next_images == r.images) break;
-    prev_images = r.images;
-    r.images = next_images;
-    cur = evaluate_at(c, r);
-    image_err = max_abs_diff(cur, prev);
-    if (image_err <= 0.5 * tol * std::max(1.0, max_abs(cur))) break;
+  double err = 1e300;
+  bool converged = false;
+  for (std::size_t i = 1; i < std::size(kLadder) && !converged; ++i) {
+    cur = at(kLadder[i]);
+    err = max_abs_diff(cur, prev);
+    converged = err <= tol * std::max(1.0, max_abs(cur));
     prev = cur;
   }
-  Resolution fine = base;
-  fine.nodes_per_panel = 12;
-  fine.max_panel_length = 0.35;
-  fine.images = prev_images;
-  const double disc_err = max_abs_diff(evaluate_at(c, fine), prev);
-  const double err = image_err + disc_err;
   cur.error_estimate = err;
   cur.resonance_margin = margin;
-  const bool converged = err <= tol * std::max(1.0, max_abs(cur));
   std::ostringstream os;
   if (margin < kResonantMargin) {
     cur.status = AeroStatus::resonant;
     os << "adamczyk_goldstein: interblade phase " << margin
        << " rad from an acoustic resonance; the loads of the infinite cascade are unbounded "
-          "there, values are windowed partial sums (see error_estimate)";
+          "there (see error_estimate)";
   } else if (margin < kNearResonanceMargin || !converged) {
     if (!converged && margin >= kNearResonanceMargin)
-      throw ConvergenceError("adamczyk_goldstein: tolerance not reached with " +
-                             std::to_string(r.images) + " blade images");
+      throw ConvergenceError("adamczyk_goldstein: tolerance " + std::to_string(tol) +
+                             " not reached at the finest discretisation (estimate " +
+                             std::to_string(err) + ")");
     cur.status = AeroStatus::near_resonance;
     os << "adamczyk_goldstein: interblade phase " << margin << " rad from an acoustic resonance"
        << (converged ? "" : "; tolerance not reached");

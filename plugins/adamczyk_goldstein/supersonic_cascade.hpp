@@ -23,11 +23,24 @@ struct Options {
   int max_images = 1024;
 };
 
+/// How the infinite sum over the upstream blade images is taken.
+enum class ImageSum {
+  /// Near images in physical space, all farther ones at once as a contour
+  /// integral of their closed-form (geometric-series) Laplace transform.
+  contour,
+  /// All images in physical space, summed with a smooth window of `images`
+  /// terms (the earlier method; slow, kept as an independent check).
+  windowed,
+};
+
 /// Discretisation of one evaluation; evaluate() chooses it from the tolerance.
 struct Resolution {
   int nodes_per_panel = 8;        ///< Gauss-Legendre nodes per panel
   double max_panel_length = 0.5;  ///< in semichords, before frequency scaling
-  int images = 64;                ///< window length N of the upstream image sum
+  ImageSum image_sum = ImageSum::contour;
+  int images = 64;         ///< windowed: window length N of the upstream image sum
+  int contour_nodes = 8;   ///< contour: Gauss nodes per contour panel
+  double far_decay = 1.0;  ///< contour: the far images start where their decay rate is this
 };
 
 /// Everything the method derives from one AeroCase (semichord units).

@@ -26,26 +26,15 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2.0 * kPi;
 constexpr cd kI{0.0, 1.0};
 constexpr int kLogTerms = SmithCascade::Grid::kLogTerms;
+// Orders in 1/s of the reference terms subtracted from every mode: the
+// remainder then decays like s^-(kTailOrder + 1).
+constexpr int kTailOrder = SmithCascade::kTailOrder;
 
 cd expm1_complex(cd mu) {
   if (std::abs(mu) < 1e-3) {
     return mu * (1.0 + mu * (0.5 + mu * (1.0 / 6.0 + mu * (1.0 / 24.0 + mu / 120.0))));
   }
   return std::exp(mu) - 1.0;
-}
-
-// sum_{j>=0} u^j / (j + 1 + shift) for shift 0 or 1, given 1 - u accurately.
-cd log_series(cd u, cd one_minus_u, int shift) {
-  if (std::abs(u) < 0.25) {
-    cd sum = 0.0, power = 1.0;
-    for (int j = 0; j < 40; ++j) {
-      sum += power / static_cast<double>(j + 1 + shift);
-      power *= u;
-    }
-    return sum;
-  }
-  const cd plain = -std::log(one_minus_u) / u;  // shift 0
-  return shift == 0 ? plain : (plain - 1.0) / u;
 }
 
 std::string format_number(double value) {
@@ -69,6 +58,11 @@ struct CaseData {
   int log_terms = 0;
   cd wake_residue;
   double cut_on_lo, cut_on_hi;  // range of s = sigma + 2 pi m that can be cut on
+  // Large-|s| expansion of the poles and residues, t = 1 / s (index 0: rho = +1,
+  // w = zbar; index 1: rho = -1, w = z): alpha = s sum_n tail_p[n] t^n,
+  // residue = sum_n tail_r[n] t^n.
+  cd tail_p[2][kTailOrder + 2];
+  cd tail_r[2][kTailOrder + 1];
 };
 
 struct Mode {
@@ -77,8 +71,133 @@ struct Mode {
   bool upper[2] = {false, false};
   bool active = false;
   bool has_ref = false;
-  cd ref_up_alpha, ref_up_r, ref_lo_alpha, ref_lo_r;
+  cd ref_up_alpha, ref_lo_alpha;  // (s - i rho shift) / w of the reference terms
 };
+
+// Power-series helpers on truncated series of length kTailOrder + 2.
+constexpr int kSeriesLength = kTailOrder + 2;
+using Series = std::array<cd, kSeriesLength>;
+
+Series series_mul(const Series& a, const Series& b) {
+  Series out{};
+  for (int n = 0; n < kSeriesLength; ++n) {
+    for (int m = 0; m <= n; ++m) out[n] += a[m] * b[n - m];
+  }
+  return out;
+}
+
+Series series_div(const Series& a, const Series& b) {
+  Series out{};
+  for (int n = 0; n < kSeriesLength; ++n) {
+    cd acc = a[n];
+    for (int m = 1; m <= n; ++m) acc -= b[m] * out[n - m];
+    out[n] = acc / b[0];
+  }
+  return out;
+}
+
+// Expansion of the acoustic poles and residues in t = 1 / s for the roots
+// with A alpha - B' = i rho beta h s S(t) (docs/theory/smith-subsonic.md, sec. 2).
+void make_tail_series(CaseData& q) {
+  const double bh = q.beta * q.h;
+  const double q1 = -2.0 * q.kappa * q.e / (bh * bh);
+  const double q2 = -(q.kappa * q.kappa + q.area * q.kappa * q.k) / (bh * bh);
+  // S(t) = sqrt(1 + q1 t + q2 t^2)
+  double sq[kSeriesLength];
+  const double poly[3] = {1.0, q1, q2};
+  sq[0] = 1.0;
+  for (int n = 1; n < kSeriesLength; ++n) {
+    double acc = n <= 2 ? poly[n] : 0.0;
+    for (int m = 1; m < n; ++m) acc -= sq[m] * sq[n - m];
+    sq[n] = acc / 2.0;
+  }
+  for (int side = 0; side < 2; ++side) {
+    const double rho = side == 0 ? 1.0 : -1.0;
+    Series p{}, s_series{}, one_minus{}, shifted{};
+    for (int n = 0; n < kSeriesLength; ++n) {
+      s_series[n] = sq[n];
+      p[n] = (kI * rho * bh * sq[n] + (n == 0 ? q.e : 0.0) + (n == 1 ? q.kappa : 0.0)) / q.area;
+      one_minus[n] = (n == 0 ? 1.0 : 0.0) - q.e * p[n];
+      shifted[n] = p[n] + (n == 1 ? q.k : 0.0);  // (k + alpha) / s
+    }
+    // residue = -(i/2) phi^2 / (h (k + alpha)(A alpha - B')), phi = s (1 - e P)
+    const Series num = series_mul(one_minus, one_minus);
+    const Series den = series_mul(shifted, s_series);
+    const Series r = series_div(num, den);
+    const double factor = -1.0 / (2.0 * rho * q.beta * q.h * q.h);
+    for (int n = 0; n < kSeriesLength; ++n) q.tail_p[side][n] = p[n];
+    for (int n = 0; n <= kTailOrder; ++n) q.tail_r[side][n] = factor * r[n];
+  }
+}
+
+// Li_p(u) / u for p = 0..kTailOrder, u = exp(mu), Re mu < 0, given 1 - u
+// accurately. Power series for |u| < 1/2; else the expansion about u = 1,
+// Li_p(e^mu) = mu^{p-1}/(p-1)! (H_{p-1} - log(-mu)) + sum_{n != p-1} zeta(p-n) mu^n / n!
+// (convergent for |mu| < 2 pi), with mu reduced to |Im mu| <= pi.
+void polylog_over_u(cd mu, cd u, cd one_minus_u, cd out[kTailOrder + 1]) {
+  static_assert(kTailOrder == 3, "closed forms below are written for Li_0 .. Li_3");
+  out[0] = 1.0 / one_minus_u;
+  if (std::norm(u) < 0.25) {
+    cd power = 1.0;
+    cd sums[3] = {0.0, 0.0, 0.0};
+    for (int j = 1; j <= 60; ++j) {
+      const double inv = 1.0 / j;
+      sums[0] += power * inv;
+      sums[1] += power * (inv * inv);
+      sums[2] += power * (inv * inv * inv);
+      power *= u;
+      if (std::norm(power) < 1e-36) break;
+    }
+    for (int p = 1; p <= 3; ++p) out[p] = sums[p - 1];
+    return;
+  }
+  // zeta(-n) / (n + p)! for odd n (zero for even n >= 2), and zeta(0) = -1/2.
+  constexpr int kTerms = 36;  // n = 1, 3, ..., 71
+  struct Table {
+    double coef[2][kTerms];
+    Table() {
+      for (int i = 0; i < kTerms; ++i) {
+        const int n = 2 * i + 1;
+        // zeta(-n) = (-1)^{(n+1)/2} 2 n! zeta(n + 1) / (2 pi)^{n+1}
+        // Euler-Maclaurin after 50 terms, through B_6: the next term is below
+        // 1e-16 for s = n + 1 >= 2.
+        const double sz = n + 1.0, top = 50.0;
+        double zeta = std::pow(top, 1.0 - sz) / (sz - 1.0) - 0.5 * std::pow(top, -sz) +
+                      sz / 12.0 * std::pow(top, -sz - 1.0) -
+                      sz * (sz + 1.0) * (sz + 2.0) / 720.0 * std::pow(top, -sz - 3.0) +
+                      sz * (sz + 1.0) * (sz + 2.0) * (sz + 3.0) * (sz + 4.0) / 30240.0 *
+                          std::pow(top, -sz - 5.0);
+        for (int m = 1; m <= 50; ++m) zeta += std::pow(static_cast<double>(m), -sz);
+        double value = ((i % 2) == 0 ? -2.0 : 2.0) * zeta;
+        // n! / (2 pi)^{n+1} / (n + p)! = 1 / ((2 pi)^{n+1} (n+1) ... (n+p))
+        value /= std::pow(kTwoPi, n + 1);
+        coef[0][i] = value / ((n + 1.0) * (n + 2.0));
+        coef[1][i] = value / ((n + 1.0) * (n + 2.0) * (n + 3.0));
+      }
+    }
+  };
+  static const Table table;
+  const double turns = std::nearbyint(mu.imag() / kTwoPi);
+  const cd m = cd(mu.real(), mu.imag() - kTwoPi * turns);
+  const cd log_minus = std::log(-m);
+  const cd m2 = m * m;
+  constexpr double kZeta2 = 1.6449340668482264365;
+  constexpr double kZeta3 = 1.2020569031595942854;
+  cd sum2 = 0.0, sum3 = 0.0;
+  cd power = m2 * m;  // m^{n+2}, n = 1
+  for (int i = 0; i < kTerms; ++i) {
+    const cd add2 = table.coef[0][i] * power;
+    sum2 += add2;
+    sum3 += table.coef[1][i] * (power * m);
+    if (std::norm(add2) < 1e-36) break;
+    power *= m2;
+  }
+  const cd li2 = kZeta2 + m * (1.0 - log_minus) - 0.25 * m2 + sum2;
+  const cd li3 = kZeta3 + kZeta2 * m + 0.5 * m2 * (1.5 - log_minus) - m2 * m / 12.0 + sum3;
+  out[1] = -std::log(one_minus_u) / u;
+  out[2] = li2 / u;
+  out[3] = li3 / u;
+}
 
 CaseData make_case_data(const AeroCase& c) {
   CaseData q{};
@@ -119,8 +238,11 @@ CaseData make_case_data(const AeroCase& c) {
     double fact = 1.0;
     cd i_power = 1.0;
     for (int n = 1; n <= kLogTerms; ++n) {
-      double c_n = 0.0;  // times sum (-k)^m e^m
-      for (int m = 0; m <= n; ++m) c_n += sq[n - m] * std::pow(-q.k, m);
+      double c_n = 0.0, minus_k_power = 1.0;  // times sum (-k)^m e^m
+      for (int m = 0; m <= n; ++m) {
+        c_n += sq[n - m] * minus_k_power;
+        minus_k_power *= -q.k;
+      }
       i_power *= kI;
       if (n > 1) fact *= static_cast<double>(n - 1);
       q.log_coef[n - 1] = -q.beta * c_n * i_power / (kTwoPi * fact);
@@ -142,6 +264,7 @@ CaseData make_case_data(const AeroCase& c) {
   const double centre = q.d * q.mach * q.mach * q.k * std::sin(c.stagger_rad) / b2;
   q.cut_on_lo = centre - half_width;
   q.cut_on_hi = centre + half_width;
+  make_tail_series(q);
   return q;
 }
 
@@ -173,16 +296,11 @@ Mode make_mode(const CaseData& q, long j) {
   }
   if (!(j == 0 && q.j0 == 1)) {
     mode.has_ref = true;
-    const double s_tilde =
-        j >= 0 ? kTwoPi * static_cast<double>(j + 1) : kTwoPi * static_cast<double>(j);
     const cd inv_w_up = s > 0.0 ? q.inv_zbar : q.inv_z;  // 1 / w
     const cd inv_w_lo = s > 0.0 ? q.inv_z : q.inv_zbar;
-    const double eps_up = s > 0.0 ? 1.0 : -1.0;
-    const double eps_lo = -eps_up;
-    mode.ref_up_r = eps_up * (0.5 * q.beta * inv_w_up - q.k / (2.0 * q.beta * s_tilde));
-    mode.ref_up_alpha = (s - kI * eps_up * q.shift) * inv_w_up;
-    mode.ref_lo_r = eps_lo * (0.5 * q.beta * inv_w_lo - q.k / (2.0 * q.beta * s_tilde));
-    mode.ref_lo_alpha = (s - kI * eps_lo * q.shift) * inv_w_lo;
+    const double rho_up = s > 0.0 ? 1.0 : -1.0;
+    mode.ref_up_alpha = (s - kI * rho_up * q.shift) * inv_w_up;
+    mode.ref_lo_alpha = (s + kI * rho_up * q.shift) * inv_w_lo;
   }
   return mode;
 }
@@ -283,45 +401,89 @@ inline cd exp_near(cd alpha, cd ref_alpha, cd ref_exp, bool has_ref, double delt
   return std::exp(kI * alpha * delta);
 }
 
+// One family of modes on one side of the chord: s = sgn 2 pi (j' + c),
+// j' >= 0, c in (0, 1], poles with A alpha - B' = i rho beta h s S(1/s).
+// Its reference terms are prefactor u^j' sum_p coef[p] / (j' + 1)^p,
+// u = exp(i sgn 2 pi delta / w); their sum is prefactor sum_p coef[p] Li_p(u) / u.
+struct Family {
+  cd u, one_minus_u;
+  cd coef[kTailOrder + 1];
+  cd closed;
+};
+
+Family make_family(const CaseData& q, double delta, double sgn, double c, int side) {
+  Family f;
+  const double rho = side == 0 ? 1.0 : -1.0;
+  const cd inv_w = side == 0 ? q.inv_zbar : q.inv_z;
+  const cd mu = kI * (sgn * kTwoPi * delta) * inv_w;
+  f.one_minus_u = -expm1_complex(mu);
+  f.u = 1.0 - f.one_minus_u;
+  // exp(i delta sum_{n>=1} P_{n+1} t^n) as a series in t, then times the residue series.
+  const cd* p = q.tail_p[side];
+  cd x[kTailOrder + 1], ex[kTailOrder + 1], t[kTailOrder + 1];
+  x[0] = 0.0;
+  for (int n = 1; n <= kTailOrder; ++n) x[n] = kI * delta * p[n + 1];
+  ex[0] = 1.0;
+  for (int n = 1; n <= kTailOrder; ++n) {
+    cd acc = 0.0;
+    for (int m = 1; m <= n; ++m) acc += static_cast<double>(m) * x[m] * ex[n - m];
+    ex[n] = acc / static_cast<double>(n);
+  }
+  for (int n = 0; n <= kTailOrder; ++n) {
+    t[n] = 0.0;
+    for (int m = 0; m <= n; ++m) t[n] += q.tail_r[side][m] * ex[n - m];
+  }
+  // 1 / s^n = (sgn / 2 pi)^n sum_l binom(n + l - 1, l) b^l / (j' + 1)^{n + l}, b = 1 - c.
+  const double b = 1.0 - c;
+  double b_power[kTailOrder + 1];
+  b_power[0] = 1.0;
+  for (int l = 1; l <= kTailOrder; ++l) b_power[l] = b_power[l - 1] * b;
+  f.coef[0] = t[0];
+  for (int pp = 1; pp <= kTailOrder; ++pp) {
+    cd acc = 0.0;
+    double scale = 1.0;  // (sgn / 2 pi)^n
+    for (int n = 1; n <= pp; ++n) {
+      scale *= sgn / kTwoPi;
+      // binom(pp - 1, pp - n) b^(pp - n)
+      double binom = 1.0;
+      for (int l = 0; l < pp - n; ++l) binom = binom * (pp - 1 - l) / (l + 1);
+      acc += t[n] * (scale * binom * b_power[pp - n]);
+    }
+    f.coef[pp] = acc;
+  }
+  cd li[kTailOrder + 1];
+  polylog_over_u(mu, f.u, f.one_minus_u, li);
+  cd sum = 0.0;
+  for (int pp = 0; pp <= kTailOrder; ++pp) sum += f.coef[pp] * li[pp];
+  const cd prefactor =
+      std::exp(kI * (sgn * kTwoPi * c) * delta * inv_w + rho * q.shift * delta * inv_w);
+  f.closed = prefactor * sum;
+  return f;
+}
+
 // G(delta) minus its singular part, for delta != 0.
 KernelResult kernel_smooth(const CaseData& q, ModeTable& modes, double delta, double eps,
                            long max_modes) {
   const bool downstream = delta > 0.0;
-  const double fb = q.k / (4.0 * kPi * q.beta);
-  cd closed;
-  cd ratio_pos, ratio_neg;  // ratio of successive reference terms, j >= 0 and j < 0
-  if (downstream) {
-    const cd mu_u = kTwoPi * kI * delta / q.zbar;
-    const cd mu_v = -kTwoPi * kI * delta / q.z;
-    const cd om_u = -expm1_complex(mu_u), om_v = -expm1_complex(mu_v);
-    const cd u = 1.0 - om_u, v = 1.0 - om_v;
-    const cd t1 =
-        std::exp(kI * (q.sigma0 + kTwoPi * q.j0) * delta / q.zbar + q.shift * delta / q.zbar) *
-        (q.beta / (2.0 * q.zbar) / om_u - fb * log_series(u, om_u, q.j0));
-    const cd t2 = std::exp(kI * (q.sigma0 - kTwoPi) * delta / q.z - q.shift * delta / q.z) *
-                  (-q.beta / (2.0 * q.z) / om_v - fb * log_series(v, om_v, 0));
-    closed = q.wake_residue * std::exp(-kI * q.k * delta) + t1 + t2;
-    ratio_pos = u;
-    ratio_neg = v;
-  } else {
-    const cd mu_u = kTwoPi * kI * delta / q.z;
-    const cd mu_v = -kTwoPi * kI * delta / q.zbar;
-    const cd om_u = -expm1_complex(mu_u), om_v = -expm1_complex(mu_v);
-    const cd u = 1.0 - om_u, v = 1.0 - om_v;
-    const cd t3 = std::exp(kI * (q.sigma0 + kTwoPi * q.j0) * delta / q.z - q.shift * delta / q.z) *
-                  (-q.beta / (2.0 * q.z) / om_u + fb * log_series(u, om_u, q.j0));
-    const cd t4 = std::exp(kI * (q.sigma0 - kTwoPi) * delta / q.zbar + q.shift * delta / q.zbar) *
-                  (q.beta / (2.0 * q.zbar) / om_v + fb * log_series(v, om_v, 0));
-    closed = t3 + t4;
-    ratio_pos = u;
-    ratio_neg = v;
-  }
+  const double a = q.sigma0 / kTwoPi;
+  // Family of j >= j0 (s > 0) and of j < 0 (s < 0); downstream poles are
+  // the upper ones (rho = sign s), upstream the lower ones (rho = -sign s).
+  const double c_pos = q.j0 == 1 ? 1.0 : a;
+  const double c_neg = 1.0 - a;
+  const Family fam[2] = {
+      make_family(q, delta, 1.0, c_pos, downstream ? 0 : 1),
+      make_family(q, delta, -1.0, c_neg, downstream ? 1 : 0),
+  };
+  cd closed = fam[0].closed + fam[1].closed;
+  if (downstream) closed += q.wake_residue * std::exp(-kI * q.k * delta);
 
   cd remainder = 0.0;
   double tail_bound = 0.0;
   for (int side = 0; side < 2; ++side) {
-    const cd ratio = side == 0 ? ratio_pos : ratio_neg;
-    const double one_minus_abs = std::abs(1.0 - ratio);
+    const Family& f = fam[side];
+    const cd ratio = f.u;
+    const double ratio2 = std::norm(ratio), eps2 = eps * eps;
+    const double tail_power = kTailOrder;
     int small_in_row = 0;
     cd last = 0.0;
     long count = 0;
@@ -330,6 +492,7 @@ KernelResult kernel_smooth(const CaseData& q, ModeTable& modes, double delta, do
     constexpr long kReanchor = 32;
     cd ref_exp = 0.0;
     bool ref_valid = false;
+    const long first_ref = side == 0 ? q.j0 : 0;  // n of j' = 0
     for (long n = 0;; ++n) {
       const long j = side == 0 ? n : -n - 1;
       const Mode& mode = modes.get(j);
@@ -354,28 +517,34 @@ KernelResult kernel_smooth(const CaseData& q, ModeTable& modes, double delta, do
           }
         }
       }
-      if (mode.has_ref) term -= (downstream ? mode.ref_up_r : mode.ref_lo_r) * ref_exp;
+      if (mode.has_ref) {
+        const double inv = 1.0 / static_cast<double>(n - first_ref + 1);
+        cd ref = f.coef[kTailOrder];
+        for (int pp = kTailOrder - 1; pp >= 0; --pp) ref = f.coef[pp] + inv * ref;
+        term -= ref * ref_exp;
+      }
       remainder += term;
       last = term;
       ++count;
       const double s = q.sigma0 + kTwoPi * static_cast<double>(j);
       const bool beyond_cut_on = side == 0 ? s > q.cut_on_hi : s < q.cut_on_lo;
-      // Geometric regime (|1 - ratio| n > 1): the rest is below |term| / |1 - ratio|.
-      // Algebraic regime: the rest ~ term * n is added by the tail estimate
-      // below, whose own error is of the order of |term|.
-      const double reach = one_minus_abs * (n + 1) > 1.0 ? 1.0 / one_minus_abs : 1.0;
-      if (beyond_cut_on && n >= 2 && std::norm(term) * reach * reach < eps * eps) {
+      // Terms decay like ratio^j / j^(kTailOrder + 1). Stop when both the
+      // term and the estimated rest of the series are below eps.
+      const double nd = static_cast<double>(n + 1);
+      const double term2 = std::norm(term);
+      if (beyond_cut_on && n >= 2 && term2 < eps2 &&
+          term2 * ratio2 < eps2 * std::norm(1.0 - ratio + tail_power * ratio / nd)) {
         if (++small_in_row >= 2) break;
       } else {
         small_in_row = 0;
       }
       if (count >= max_modes) break;
     }
-    // Terms decay like ratio^j / j^2: estimate the rest of the series.
+    // Estimate of the rest: exact to leading order for ratio^j / j^(kTailOrder + 1).
     const double n_last = static_cast<double>(count);
-    const cd tail = last * ratio / (1.0 - ratio + ratio / n_last);
+    const cd tail = last * ratio / (1.0 - ratio + tail_power * ratio / n_last);
     remainder += tail;
-    tail_bound += std::abs(last);
+    tail_bound += std::abs(last) + std::abs(tail);
   }
   const cd g = downstream ? kI * (closed + remainder) : -kI * (closed + remainder);
   const double log_delta = std::log(std::abs(delta));
@@ -396,32 +565,40 @@ class KernelInterpolant {
   KernelInterpolant(const CaseData& q, ModeTable& modes, double sign, double lo, double eps,
                     long max_modes)
       : sign_(sign), lo_(lo) {
-    for (int m = 32;; m *= 2) {
-      std::vector<cd> values(static_cast<std::size_t>(m));
-      tail_bound_ = 0.0;
-      for (int i = 0; i < m; ++i) {
-        const double u = std::cos(kPi * (i + 0.5) / m);
+    // Chebyshev-Lobatto points u_i = cos(pi i / m): doubling m keeps the
+    // kernel values already computed (every second point).
+    std::vector<cd> values;
+    tail_bound_ = 0.0;
+    for (int m = 16;; m *= 2) {
+      std::vector<cd> next(static_cast<std::size_t>(m + 1));
+      for (int i = 0; i <= m; ++i) {
+        if (!values.empty() && i % 2 == 0) {
+          next[i] = values[i / 2];
+          continue;
+        }
+        const double u = std::cos(kPi * i / m);
         const KernelResult kr = kernel_smooth(q, modes, sign_ * to_delta(u), eps, max_modes);
-        values[i] = kr.value;
+        next[i] = kr.value;
         tail_bound_ = std::max(tail_bound_, kr.tail_bound);
       }
-      coef_.assign(static_cast<std::size_t>(m), 0.0);
-      // cos(pi n (i + 1/2) / m) = cos(pi n (2 i + 1) / (2 m)), period 4 m in n (2 i + 1).
-      const int period = 4 * m;
+      values = std::move(next);
+      // a_n = (2/m) sum'' f_i cos(pi n i / m), a_0 and a_m halved.
+      coef_.assign(static_cast<std::size_t>(m + 1), 0.0);
+      const int period = 2 * m;
       std::vector<double> cos_table(static_cast<std::size_t>(period));
-      for (int r = 0; r < period; ++r) cos_table[r] = std::cos(kPi * r / (2.0 * m));
-      for (int n = 0; n < m; ++n) {
-        cd acc = 0.0;
-        int index = n;  // n (2 i + 1) mod period
-        for (int i = 0; i < m; ++i) {
+      for (int r = 0; r < period; ++r) cos_table[r] = std::cos(kPi * r / m);
+      for (int n = 0; n <= m; ++n) {
+        cd acc = 0.5 * (values[0] + ((n % 2) ? -values[m] : values[m]));
+        int index = n;  // n i mod period
+        for (int i = 1; i < m; ++i) {
           acc += values[i] * cos_table[index];
-          index += 2 * n;
+          index += n;
           if (index >= period) index -= period;
         }
-        coef_[n] = acc * (n == 0 ? 1.0 : 2.0) / static_cast<double>(m);
+        coef_[n] = acc * ((n == 0 || n == m) ? 1.0 : 2.0) / static_cast<double>(m);
       }
-      const double last = std::max({std::abs(coef_[m - 1]), std::abs(coef_[m - 2]),
-                                    std::abs(coef_[m - 3]), std::abs(coef_[m - 4])});
+      const double last = std::max({std::abs(coef_[m]), std::abs(coef_[m - 1]),
+                                    std::abs(coef_[m - 2]), std::abs(coef_[m - 3])});
       interp_error_ = 4.0 * last;
       if (last < eps || m >= 1024) break;
     }
@@ -565,6 +742,28 @@ SmithCascade::SmithCascade(SmithOptions options) : options_(options) {
     grids_.push_back(make_grid(n));
   }
   if (grids_.size() < 2) throw DomainError("smith_subsonic: max_points must be at least 12");
+}
+
+SmithCascade::TailExpansion SmithCascade::tail_expansion(const AeroCase& c, int rho) {
+  const CaseData q = make_case_data(c);
+  TailExpansion out;
+  const int side = rho > 0 ? 0 : 1;
+  for (int n = 0; n < kTailOrder + 2; ++n) out.pole[n] = q.tail_p[side][n];
+  for (int n = 0; n <= kTailOrder; ++n) out.residue[n] = q.tail_r[side][n];
+  return out;
+}
+
+std::complex<double> SmithCascade::kernel(const AeroCase& c, double delta, double eps) {
+  const CaseData q = make_case_data(c);
+  ModeTable modes(q);
+  const KernelResult kr = kernel_smooth(q, modes, delta, eps, 10000000);
+  cd singular = -q.beta / (kTwoPi * delta);
+  double power = 1.0;
+  for (int p = 0; p < q.log_terms; ++p) {
+    singular += q.log_coef[p] * power * std::log(std::abs(delta));
+    power *= delta;
+  }
+  return kr.value + singular;
 }
 
 std::string SmithCascade::check(const AeroCase& c) {

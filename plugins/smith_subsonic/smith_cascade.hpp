@@ -66,6 +66,22 @@ class SmithCascade {
   };
   static Grid make_grid(int n);
 
+  /// Orders in 1/s of the large-|s| expansion of the acoustic poles and
+  /// residues (s = sigma + 2 pi m) that is subtracted from the mode sums.
+  static constexpr int kTailOrder = 3;
+  /// That expansion for the roots with A alpha - B' = i rho beta h |s| (public
+  /// for tests): alpha = s sum_n pole[n] s^-n, residue = sum_n residue[n] s^-n.
+  struct TailExpansion {
+    std::complex<double> pole[kTailOrder + 2];
+    std::complex<double> residue[kTailOrder + 1];
+  };
+  static TailExpansion tail_expansion(const AeroCase& c, int rho);
+
+  /// The cascade kernel G(delta) of docs/theory/smith-subsonic.md sec. 1,
+  /// delta != 0, from the mode sums with the closed-form tail, to about
+  /// `eps` absolute (public for tests).
+  static std::complex<double> kernel(const AeroCase& c, double delta, double eps);
+
  private:
   struct Solution;
   struct Kernels;

@@ -26,6 +26,7 @@ namespace {
 using astromic::AeroCase;
 using astromic::AeroCoefficients;
 using astromic::AeroStatus;
+using astromic::supersonic::ImageSum;
 using astromic::supersonic::Options;
 using astromic::supersonic::Resolution;
 using astromic::supersonic::SupersonicCascade;
@@ -346,6 +347,62 @@ double discriminant(const AeroCase& c, double sigma_m) {
   const double b1 = -2.0 * sigma_m * e - 2.0 * d * d * m2 * k;
   const double c0 = sigma_m * sigma_m - d * d * m2 * k * k;
   return b1 * b1 - 4.0 * a2 * c0;
+}
+
+// ---------------------------------------------------------------------------
+// The far upstream images are summed in closed form in the Laplace domain
+// and integrated along a deformed contour (docs/theory/adamczyk-goldstein.md,
+// section 2). Independent check: every image in physical space, the
+// conditionally convergent series summed with a smooth Kaiser-Bessel window
+// (Abel limit). The two share only the sheet kernels of the near images.
+TEST(Cascade, FarImageContourAgreesWithWindowedImageSum) {
+  struct Case {
+    double mach, k, gap, stagger, sigma;
+  };
+  // Resonance margins 2.0, 0.79 and 1.9 rad: the window (e^{-0.4 N margin})
+  // is converged to double precision at N = 128 for all three.
+  for (const Case& cs : {Case{1.43, 0.38, 0.84, 68.0, 90.0}, Case{1.2, 1.0, 1.0, 60.0, -120.0},
+                         Case{1.3, 0.4, 0.5, 52.0, 90.0}}) {
+    const AeroCase c = make_case(cs.mach, cs.k, cs.gap, cs.stagger, cs.sigma, 0.1);
+    Resolution contour;
+    contour.nodes_per_panel = 10;
+    contour.max_panel_length = 0.4;
+    contour.contour_nodes = 12;
+    Resolution windowed = contour;
+    windowed.image_sum = ImageSum::windowed;
+    windowed.images = 128;
+    const AeroCoefficients a = SupersonicCascade::evaluate_at(c, contour);
+    const AeroCoefficients b = SupersonicCascade::evaluate_at(c, windowed);
+    EXPECT_LT(max_diff(a, b), 2e-6 * std::max(1.0, max_abs(a)))
+        << "M " << cs.mach << " k " << cs.k << " sigma " << cs.sigma;
+  }
+}
+
+// Close to a resonance two cascade poles pinch the contour at a corner; the
+// contour passes between them on whichever side of the resonance sigma is.
+// The values must converge (ladder estimate) and grow smoothly as the
+// margin shrinks, from both sides.
+TEST(Resonance, ContourConvergesCloseToResonanceFromBothSides) {
+  const AeroCase base = make_case(1.43, 0.38, 0.84, 68.0, 0.0);
+  const std::vector<double> res = SupersonicCascade::resonant_ibpa_rad(base);
+  const SupersonicCascade model(Options{1e-6, 0});
+  for (double r : res) {
+    for (double side : {-1.0, 1.0}) {
+      double previous = 0.0;
+      for (double offset : {0.2, 0.1, 0.05, 0.03}) {
+        AeroCase c = base;
+        c.ibpa_rad = r + side * offset;
+        const AeroCoefficients a = model.evaluate(c);
+        EXPECT_LT(a.error_estimate, 1e-6 * std::max(1.0, max_abs(a))) << r << " " << side * offset;
+        EXPECT_TRUE(std::isfinite(max_abs(a)));
+        // The loads of a resonating cascade grow at most like margin^-1/2.
+        if (previous > 0.0) {
+          EXPECT_LT(max_abs(a), 3.0 * previous);
+        }
+        previous = max_abs(a);
+      }
+    }
+  }
 }
 
 TEST(Resonance, LocationsMatchCutOnCondition) {

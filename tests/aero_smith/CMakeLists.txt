@@ -9,7 +9,8 @@ add_executable(test_aero_smith
   test_smith_cascade.cpp
   test_smith_vortex_lattice.cpp
   test_smith_possio.cpp
-  test_smith_plugin.cpp)
+  test_smith_plugin.cpp
+  test_smith_kernel.cpp)
 target_link_libraries(test_aero_smith PRIVATE
   astromic_smith_subsonic_static astromic_smith_core Boost::headers GTest::gtest_main Threads::Threads)
 gtest_discover_tests(test_aero_smith DISCOVERY_TIMEOUT 60)

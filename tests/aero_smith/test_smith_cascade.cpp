@@ -17,17 +17,7 @@ using smith_test::cd;
 using smith_test::Coefficients;
 using smith_test::kPi;
 
-AeroCase make_case(double mach, double k, double gap_chord, double stagger_deg, double sigma,
-                   double pivot = 0.0) {
-  AeroCase c;
-  c.mach = mach;
-  c.reduced_frequency = k;
-  c.gap_chord = gap_chord;
-  c.stagger_rad = stagger_deg * kPi / 180.0;
-  c.ibpa_rad = sigma;
-  c.pivot = pivot;
-  return c;
-}
+using smith_test::make_case;
 
 // Pitch alpha about x = a equals pitch about mid-chord plus plunge
 // h' = h - a b alpha; the moment about a is M_0 + a b L. Hence

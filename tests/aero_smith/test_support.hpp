@@ -19,6 +19,19 @@ inline cd theodorsen(double k) {
   return h1 / (h1 + cd(0.0, 1.0) * h0);
 }
 
+/// A case in the SDK's units; stagger in degrees, interblade phase in radians.
+inline astromic::AeroCase make_case(double mach, double k, double gap_chord, double stagger_deg,
+                                    double sigma, double pivot = 0.0) {
+  astromic::AeroCase c;
+  c.mach = mach;
+  c.reduced_frequency = k;
+  c.gap_chord = gap_chord;
+  c.stagger_rad = stagger_deg * kPi / 180.0;
+  c.ibpa_rad = sigma;
+  c.pivot = pivot;
+  return c;
+}
+
 struct Coefficients {
   cd l_hh, l_ha, l_ah, l_aa;
 };

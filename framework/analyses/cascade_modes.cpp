@@ -69,6 +69,15 @@ std::vector<ParameterSpec> mode_settings_parameters() {
        1e9,
        {},
        "[min, max] of nu_bar = omega/omega0 for modes of interest"},
+      {"unconverged_modes",
+       ParameterType::string,
+       "",
+       ParameterValue{std::string("fail")},
+       {},
+       {},
+       {},
+       "fail: a mode whose frequency iteration does not converge stops the run; report: it is "
+       "written with converged = false and left out of derived numbers"},
   };
 }
 
@@ -81,6 +90,12 @@ CascadeModesSettings read_mode_settings(const ParameterSet& p) {
   s.iteration.max_iterations = static_cast<int>(p.get_int("max_iterations"));
   s.selection.families = p.get_string_array("families");
   s.least_stable_only = static_cast<int>(p.get_int("least_stable_only"));
+  const std::string unconverged = p.get_string("unconverged_modes");
+  if (unconverged != "fail" && unconverged != "report") {
+    throw ParameterError("unconverged_modes",
+                         "unconverged_modes is '" + unconverged + "', allowed: fail, report");
+  }
+  s.report_unconverged = unconverged == "report";
   for (const auto& f : s.selection.families) {
     if (f != "flap" && f != "edge" && f != "torsion") {
       throw ParameterError("families", "family '" + f + "' is not one of flap, edge, torsion");
@@ -153,7 +168,9 @@ CascadeModesResult cascade_modes(const model::Study& study, const OperatingPoint
       }
       result.modes.push_back(std::move(mode));
     }
-    if (!failures.empty()) {
+    if (!failures.empty() && settings.report_unconverged) {
+      result.unconverged = "frequency iteration did not converge for:" + failures;
+    } else if (!failures.empty()) {
       throw ConvergenceError("frequency iteration did not converge (tolerance " +
                              std::to_string(settings.iteration.tolerance) + ", " +
                              std::to_string(settings.iteration.max_iterations) +
@@ -175,7 +192,7 @@ CascadeModesResult cascade_modes(const model::Study& study, const OperatingPoint
             });
   double worst = -1e300;
   for (std::size_t i = 0; i < result.modes.size(); ++i) {
-    if (result.modes[i].summary.mu_bar > worst) {
+    if (result.modes[i].converged && result.modes[i].summary.mu_bar > worst) {
       worst = result.modes[i].summary.mu_bar;
       result.least_stable = static_cast<int>(i);
     }

@@ -29,6 +29,10 @@ struct CascadeModesSettings {
   /// > 0: only this many modes of interest, the least stable at omega0, are
   /// iterated and reported (the boundary search needs only the critical one).
   int least_stable_only = 0;
+  /// false: a mode whose frequency iteration does not converge stops the run
+  /// (ConvergenceError); true: it is kept, flagged converged = false, and left
+  /// out of every derived number (least stable mode, comparisons).
+  bool report_unconverged = false;
 };
 
 struct CascadeMode {
@@ -44,8 +48,10 @@ struct CascadeModesResult {
   std::vector<model::StripAeroReport> strips;
   model::AssembledCascade cascade;
   CascadeProblem problem;  ///< at omega0 (mass, blade count: for summaries)
-  /// Index of the least stable mode (largest mu_bar), -1 when none.
+  /// Index of the least stable converged mode (largest mu_bar), -1 when none.
   int least_stable = -1;
+  /// One line per mode that did not converge (report_unconverged only).
+  std::string unconverged;
 };
 
 /// Reads the settings from an analysis section (keys: reference_frequency_rad_s,
@@ -55,7 +61,8 @@ CascadeModesSettings read_mode_settings(const ParameterSet& p);
 /// The parameter specs for those keys, to append to an analysis' table.
 std::vector<ParameterSpec> mode_settings_parameters();
 
-/// Throws ConvergenceError when a mode of interest does not converge.
+/// Throws ConvergenceError when a mode of interest does not converge (unless
+/// settings.report_unconverged).
 CascadeModesResult cascade_modes(const model::Study& study, const OperatingPoint& op,
                                  const CascadeModesSettings& settings);
 

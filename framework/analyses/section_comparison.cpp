@@ -19,6 +19,7 @@ namespace {
 std::map<int, std::complex<double>> by_phase(const CascadeModesResult& r) {
   std::map<int, std::complex<double>> out;
   for (const auto& m : r.modes) {
+    if (!m.converged) continue;
     const std::complex<double> lambda(m.summary.mu_bar, m.summary.nu_bar);
     auto it = out.find(m.summary.ibpa_index);
     if (it == out.end() || lambda.imag() < it->second.imag()) out[m.summary.ibpa_index] = lambda;
@@ -101,7 +102,11 @@ void run_comparison(AnalysisRun& run) {
         ++count_unstable;
       }
     }
-    for (const auto& m : modes.modes) max_mu = std::max(max_mu, m.summary.mu_bar);
+    for (const auto& m : modes.modes)
+      if (m.converged) max_mu = std::max(max_mu, m.summary.mu_bar);
+    if (!modes.unconverged.empty())
+      run.progress.report("section_comparison: eta = " + std::to_string(stations[i]) + ": " +
+                          modes.unconverged);
     const double rms = count ? std::sqrt(sum / count) : NAN;
     const double rms_unstable = count_unstable ? std::sqrt(sum_unstable / count_unstable) : NAN;
     if (count && rms < best_rms) {

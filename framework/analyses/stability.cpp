@@ -82,6 +82,10 @@ void run_stability(AnalysisRun& run) {
   results.set("mistuning_symmetry", to_string(r.cascade.symmetry));
   results.set("strips", strips_json(r.strips));
   results.set("eigenvalues", eigenvalues_json(r));
+  if (!r.unconverged.empty()) {
+    results.set("unconverged_modes", r.unconverged);
+    run.progress.report("stability: " + r.unconverged);
+  }
   if (r.least_stable >= 0) {
     const auto& m = r.modes[r.least_stable];
     results::Json worst = results::Json::object();

@@ -16,8 +16,6 @@
 #include <astromic/errors.hpp>
 #include <cmath>
 #include <complex>
-#include <cstdio>
-#include <cstdlib>
 #include <sstream>
 #include <vector>
 
@@ -661,9 +659,6 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
             res.nodes_per_panel);
   const int nb = mesh.n_blade(), nt = mesh.n_total();
   const int p = mesh.p();
-  if (std::getenv("AG_DEBUG"))
-    std::fprintf(stderr, "nb %d nt %d panels %zu far nodes %zu Q0 %d\n", nb, nt,
-                 mesh.panels().size(), far.nodes.size(), far.first_far - 1);
 
   Eigen::VectorXcd w_plunge(nb), w_pitch(nb);
   for (int i = 0; i < nb; ++i) {
@@ -767,20 +762,6 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
     }
     // e^{s r}: on the vertical segment Re s is fixed, on each ray Im s is, so
     // one factor is shared and the other is a real exponential or a sincos.
-    if (std::getenv("AG_DEBUG")) {
-      Complex part[4] = {};
-      double zmax = 0.0;
-      for (const ContourNode& node : far.nodes) {
-        part[node.kind] += node.weight * std::exp(node.s * 0.5);
-        const Complex S = root_s(g, node.s);
-        zmax = std::max(zmax,
-                        std::abs(std::exp(Complex(0, -g.sigma) + node.s * g.e - g.beta * g.d * S)));
-      }
-      std::fprintf(stderr,
-                   "K(0.5) parts: %.8f %.8f | %.8f %.8f | %.8f %.8f | %.8f %.8f  max|z| %.4f\n",
-                   part[0].real(), part[0].imag(), part[1].real(), part[1].imag(), part[2].real(),
-                   part[2].imag(), part[3].real(), part[3].imag(), zmax);
-    }
     for (int c = 0; c < nc; ++c) {
       Complex vertical(0.0, 0.0), general(0.0, 0.0);
       Complex ray_sum[2] = {Complex(0.0, 0.0), Complex(0.0, 0.0)};

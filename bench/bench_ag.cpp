@@ -22,7 +22,7 @@ astromic::AeroCase paper_tip_case() {
 
 void BM_EvaluateConverged(benchmark::State& state) {
   const astromic::supersonic::SupersonicCascade model(
-      astromic::supersonic::Options{std::pow(10.0, -static_cast<double>(state.range(0))), 256});
+      astromic::supersonic::Options{std::pow(10.0, -static_cast<double>(state.range(0)))});
   const astromic::AeroCase c = paper_tip_case();
   for (auto _ : state) benchmark::DoNotOptimize(model.evaluate(c));
 }

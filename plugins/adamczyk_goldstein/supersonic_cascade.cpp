@@ -438,14 +438,12 @@ FarImages far_image_contour(const CascadeGeometry& g, const Resolution& res) {
   // Enough samples for the kernel's oscillation (wavenumbers up to
   // nu + omega*) over the length 4 and for its nearest singularity, at
   // distance `rate` beyond r = -2.
-  const double root0 = std::sqrt(g.e * g.e - g.beta * g.beta * g.d * g.d);
-  const double w_max = g.nu + g.lambda * g.e / root0;
+  const double root = std::sqrt(g.e * g.e - g.beta * g.beta * g.d * g.d);
+  const double omega_star = g.lambda * g.e / root;
+  const double w_max = g.nu + omega_star;
   const double bernstein = 1.0 + 0.5 * rate + std::sqrt(rate + 0.25 * rate * rate);
   out.chebyshev_points =
       std::clamp(static_cast<int>(std::ceil(2.0 * w_max + 36.0 / std::log(bernstein))), 12, 96);
-  const double root = std::sqrt(g.e * g.e - g.beta * g.beta * g.d * g.d);
-  const double omega_star = g.lambda * g.e / root;
-  // Right of this, |z| may exceed 1 inside the band (cascade poles).
   // Cascade poles z = 1 solve beta d S = s e - i sigma_m, sigma_m = sigma + 2 pi m;
   // squared, A s^2 + B s + C = 0. Those inside the band either sit on the
   // axis (cut-on; the radiation condition puts them left of the contour) or
@@ -455,10 +453,7 @@ FarImages far_image_contour(const CascadeGeometry& g, const Resolution& res) {
   const double eps_max = g.lambda * g.beta * g.d / root;
   const double lo_band = -g.nu - omega_star, hi_band = -g.nu + omega_star;
   const Complex minus_i_sigma(0.0, -g.sigma);
-  struct Pole {
-    Complex s;
-  };
-  std::vector<Pole> poles;
+  std::vector<Complex> poles;
   {
     const double bd2 = g.beta * g.beta * g.d * g.d;
     const double a = bd2 - g.e * g.e;
@@ -478,7 +473,7 @@ FarImages far_image_contour(const CascadeGeometry& g, const Resolution& res) {
         if (root_m.imag() < lo_w || root_m.imag() > hi_w) continue;
         const Complex log_z = minus_i_sigma + root_m * g.e - g.beta * g.d * root_s(g, root_m);
         if (std::abs(std::exp(log_z) - 1.0) > 1e-6) continue;  // root of the other branch
-        poles.push_back({root_m});
+        poles.push_back(root_m);
       }
     }
   }
@@ -486,8 +481,8 @@ FarImages far_image_contour(const CascadeGeometry& g, const Resolution& res) {
   // the vertical segment: it runs halfway between them and the axis.
   double eps = 0.5 * eps_max;
   for (int pass = 0; pass < 4; ++pass)
-    for (const Pole& pl : poles) {
-      const double x = pl.s.real(), y = pl.s.imag();
+    for (Complex pl : poles) {
+      const double x = pl.real(), y = pl.imag();
       if (x > 1e-9 && x < y - lo_band + 1e-12 && x < hi_band - y + 1e-12)
         eps = std::min(eps, 0.5 * x);
     }
@@ -504,7 +499,7 @@ FarImages far_image_contour(const CascadeGeometry& g, const Resolution& res) {
   // vortical pole, cascade poles.
   std::vector<Complex> singular = {Complex(0.0, -g.nu - g.lambda), Complex(0.0, -g.k),
                                    Complex(0.0, -g.nu + g.lambda)};
-  for (const Pole& pl : poles) singular.push_back(pl.s);
+  singular.insert(singular.end(), poles.begin(), poles.end());
 
   const GaussRule& rule = gauss(res.contour_nodes);
   const int n = res.contour_nodes;
@@ -567,23 +562,26 @@ FarImages far_image_contour(const CascadeGeometry& g, const Resolution& res) {
   auto crossing = [&](double w0, bool upper, Complex& centre, Complex& dir) {
     centre = Complex(0.0, w0);
     dir = upper ? Complex(-1.0, 1.0) / std::sqrt(2.0) : Complex(1.0, 1.0) / std::sqrt(2.0);
-    const Pole* right = nullptr;
-    const Pole* left = nullptr;
+    const Complex* right = nullptr;
+    const Complex* left = nullptr;
     double dr = 1e300, dl = 1e300;
-    for (const Pole& pl : poles) {
-      const double dist = std::abs(pl.s - centre);
+    for (const Complex& pl : poles) {
+      const double dist = std::abs(pl - centre);
       if (dist > 2.0 * eps) continue;
-      const bool outside = upper ? pl.s.imag() > w0 : pl.s.imag() < w0;
-      const bool right_type = pl.s.real() > 1e-9 || (std::abs(pl.s.real()) <= 1e-9 && outside);
+      const bool outside = upper ? pl.imag() > w0 : pl.imag() < w0;
+      const bool right_type = pl.real() > 1e-9 || (std::abs(pl.real()) <= 1e-9 && outside);
       if (right_type && dist < dr) dr = dist, right = &pl;
       if (!right_type && dist < dl) dl = dist, left = &pl;
     }
     if (right == nullptr || left == nullptr) return;
-    centre = 0.5 * (right->s + left->s);
-    const Complex sep = right->s - left->s;
-    // Travel direction with `right` on the right: rotate sep by +90 degrees.
-    dir = Complex(0.0, 1.0) * sep / std::abs(sep);
-    if (upper ? dir.real() > 0.0 : dir.real() < 0.0) dir = -dir;  // keep it heading left/right
+    // Travel direction with `right` on the right: sep rotated by +90 degrees.
+    // It must still head away from the band (left at the upper corner, right
+    // at the lower); otherwise keep the 45-degree crossing through s*.
+    const Complex sep = *right - *left;
+    const Complex through = Complex(0.0, 1.0) * sep / std::abs(sep);
+    if (upper ? through.real() >= 0.0 : through.real() <= 0.0) return;
+    centre = 0.5 * (*right + *left);
+    dir = through;
   };
   Complex c_lo, d_lo, c_hi, d_hi;
   crossing(lo_band, false, c_lo, d_lo);

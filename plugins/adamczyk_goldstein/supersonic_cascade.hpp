@@ -17,10 +17,6 @@ namespace astromic::supersonic {
 
 struct Options {
   double tolerance = 1e-6;  ///< target absolute accuracy, relative to max |l_xy|
-  /// Cap on the number of upstream blade images summed (the windowed sum
-  /// converges like e^{-0.4 N margin}; within kNearResonanceMargin of a
-  /// resonance at most min(max_images, 256) are used).
-  int max_images = 1024;
 };
 
 /// How the infinite sum over the upstream blade images is taken.

@@ -315,7 +315,7 @@ AeroCoefficients crude_cascade(const AeroCase& c, double h, double eps) {
 
 TEST(Cascade, UnsteadyInterferenceAgreesWithCrudeIndependentMethod) {
   const AeroCase c = make_case(1.3, 0.4, 0.5, 52.0, 90.0);
-  const AeroCoefficients ours = SupersonicCascade(Options{1e-4, 256}).evaluate(c);
+  const AeroCoefficients ours = SupersonicCascade(Options{1e-4}).evaluate(c);
   const AeroCoefficients iso = SupersonicCascade::isolated_plate(c);
   AeroCoefficients crude[2];
   for (int j = 0; j < 2; ++j) crude[j] = crude_cascade(c, 0.04, 0.1 * (j + 1));
@@ -385,7 +385,7 @@ TEST(Cascade, FarImageContourAgreesWithWindowedImageSum) {
 TEST(Resonance, ContourConvergesCloseToResonanceFromBothSides) {
   const AeroCase base = make_case(1.43, 0.38, 0.84, 68.0, 0.0);
   const std::vector<double> res = SupersonicCascade::resonant_ibpa_rad(base);
-  const SupersonicCascade model(Options{1e-6, 0});
+  const SupersonicCascade model(Options{1e-6});
   for (double r : res) {
     for (double side : {-1.0, 1.0}) {
       double previous = 0.0;
@@ -449,7 +449,7 @@ TEST(Resonance, LocationsMatchCutOnCondition) {
 TEST(Resonance, StatusIsReportedAndValuesStayFinite) {
   const AeroCase base = make_case(1.3, 0.4, 0.7, 60.0, 0.0);
   const double r0 = SupersonicCascade::resonant_ibpa_rad(base)[0];
-  SupersonicCascade loose(Options{1e-2, 64});
+  SupersonicCascade loose(Options{1e-2});
   AeroCase c = base;
   c.ibpa_rad = r0;
   const AeroCoefficients at = loose.evaluate(c);
@@ -493,8 +493,8 @@ TEST(Cascade, ResultsAreSmoothInEveryInput) {
 
 TEST(Cascade, HalvingToleranceChangesLessThanErrorEstimate) {
   const AeroCase c = make_case(1.3, 0.4, 0.7, 60.0, 90.0);
-  const AeroCoefficients a = SupersonicCascade(Options{1e-4, 256}).evaluate(c);
-  const AeroCoefficients b = SupersonicCascade(Options{5e-5, 256}).evaluate(c);
+  const AeroCoefficients a = SupersonicCascade(Options{1e-4}).evaluate(c);
+  const AeroCoefficients b = SupersonicCascade(Options{5e-5}).evaluate(c);
   EXPECT_EQ(a.status, AeroStatus::ok);
   EXPECT_GT(a.error_estimate, 0.0);
   EXPECT_LT(max_diff(a, b), a.error_estimate);
@@ -505,11 +505,11 @@ TEST(Cascade, HalvingToleranceChangesLessThanErrorEstimate) {
 // 0.35 rad): failed with the former window at 256 images.
 TEST(Cascade, DesignPointStripConverges) {
   const AeroCase c = make_case(1.1, 0.46, 0.60, 57.7, 0.0);
-  const AeroCoefficients a = SupersonicCascade(Options{1e-4, 256}).evaluate(c);
+  const AeroCoefficients a = SupersonicCascade(Options{1e-4}).evaluate(c);
   EXPECT_EQ(a.status, AeroStatus::ok);
   EXPECT_GT(a.error_estimate, 0.0);
   EXPECT_LT(a.error_estimate, 1e-4 * std::max(1.0, max_abs(a)));
-  const AeroCoefficients b = SupersonicCascade(Options{1e-5, 256}).evaluate(c);
+  const AeroCoefficients b = SupersonicCascade(Options{1e-5}).evaluate(c);
   EXPECT_LT(max_diff(a, b), a.error_estimate);
 }
 

@@ -16,6 +16,7 @@
 #include <astromic/errors.hpp>
 #include <cmath>
 #include <complex>
+#include <memory>
 #include <sstream>
 #include <vector>
 
@@ -423,27 +424,35 @@ void graded_panels(double a, double b, int levels, bool grade_a, bool grade_b,
 }
 
 struct FarImages {
-  int first_far = 1;         // Q0 + 1
-  int chebyshev_points = 0;  // samples of the far kernel on [-2, 2]
-  double eps = 0.0;          // Re s of the vertical segment
+  int first_far = 1;  // Q0 + 1
+  double eps = 0.0;   // Re s of the vertical segment
   std::vector<ContourNode> nodes;
 };
+
+// Q0 + 1: the first upstream image left to the contour, the smallest with
+// (Q0 + 1)(e - beta d) >= 2 + far_decay (its Mach lines strike upstream of the LE).
+int first_far_image(const CascadeGeometry& g, const Resolution& res) {
+  return std::max(1, static_cast<int>(std::ceil((2.0 + res.far_decay) / g.delta_minus - 1e-12)));
+}
+
+// Samples of the far kernel on r in [-2, 2]: enough for its oscillation
+// (wavenumbers up to nu + omega*) over the length 4 and for its nearest
+// singularity, at distance `rate` beyond r = -2 (Bernstein ellipse).
+int far_kernel_points(const CascadeGeometry& g, const Resolution& res) {
+  const double rate = first_far_image(g, res) * g.delta_minus - 2.0;
+  const double root = std::sqrt(g.e * g.e - g.beta * g.beta * g.d * g.d);
+  const double w_max = g.nu + g.lambda * g.e / root;
+  const double bernstein = 1.0 + 0.5 * rate + std::sqrt(rate + 0.25 * rate * rate);
+  return std::clamp(static_cast<int>(std::ceil(2.0 * w_max + 36.0 / std::log(bernstein))), 12, 96);
+}
 
 FarImages far_image_contour(const CascadeGeometry& g, const Resolution& res) {
   FarImages out;
   const double dm = g.delta_minus;
-  const int q0 = std::max(0, static_cast<int>(std::ceil((2.0 + res.far_decay) / dm - 1e-12)) - 1);
-  out.first_far = q0 + 1;
+  out.first_far = first_far_image(g, res);
   const double rate = out.first_far * dm - 2.0;  // slowest decay along the rays
-  // Enough samples for the kernel's oscillation (wavenumbers up to
-  // nu + omega*) over the length 4 and for its nearest singularity, at
-  // distance `rate` beyond r = -2.
   const double root = std::sqrt(g.e * g.e - g.beta * g.beta * g.d * g.d);
   const double omega_star = g.lambda * g.e / root;
-  const double w_max = g.nu + omega_star;
-  const double bernstein = 1.0 + 0.5 * rate + std::sqrt(rate + 0.25 * rate * rate);
-  out.chebyshev_points =
-      std::clamp(static_cast<int>(std::ceil(2.0 * w_max + 36.0 / std::log(bernstein))), 12, 96);
   // Cascade poles z = 1 solve beta d S = s e - i sigma_m, sigma_m = sigma + 2 pi m;
   // squared, A s^2 + B s + C = 0. Those inside the band either sit on the
   // axis (cut-on; the radiation condition puts them left of the contour) or
@@ -612,11 +621,6 @@ FarImages far_image_contour(const CascadeGeometry& g, const Resolution& res) {
   return out;
 }
 
-struct Discrete {
-  Mesh mesh;
-  Eigen::VectorXcd p_plunge, p_pitch;  // own upper-surface pressure at the blade nodes
-};
-
 // Blade pressure from the emitted downwash, p = (a + H * a) / beta, as a
 // matrix on the blade nodes (Nystrom on full panels, Lagrange on the partial one).
 Eigen::MatrixXcd pressure_matrix(const CascadeGeometry& g, const Mesh& mesh) {
@@ -643,31 +647,82 @@ Eigen::MatrixXcd pressure_matrix(const CascadeGeometry& g, const Mesh& mesh) {
   return to_p / g.beta;
 }
 
-Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
+// Everything of one solve that does not depend on the interblade phase: the
+// mesh, the pressure matrix, and per blade image its influence matrix (wake
+// response included). The 28 phases of a strip share it.
+// The solve is posed for the blade pressure p (the emitted downwash is
+// a = P^{-1} p): (P^{-1} + sum_n e^{i n sigma} T_n P^{-1} + K_far) p = w, so
+// that every product with P is phase-free and done once.
+struct SigmaFree {
+  explicit SigmaFree(Mesh m) : mesh(std::move(m)) {}
+  Mesh mesh;
+  Eigen::MatrixXcd to_p;                                 // P: p = P a on the blade nodes
+  Eigen::MatrixXcd from_p;                               // P^{-1} (not for the isolated plate)
+  std::vector<std::pair<int, Eigen::MatrixXcd>> images;  // (n, T_n P^{-1}, without e^{i n sigma})
+  // Far kernel (contour only): sample points r_c on [-2, 2] and the weights
+  // mapping the samples to w_j K_far(x_i - x_j), row i + nb j.
+  std::vector<double> far_r;
+  Eigen::MatrixXd far_interp;
+};
+
+// Chebyshev points of [-2, 2] and the barycentric interpolation of a function
+// sampled there to every node pair difference r = x_i - x_j, times w_j.
+void far_kernel_interpolation(const Mesh& mesh, int nc, SigmaFree& out) {
+  const int nb = mesh.n_blade();
+  std::vector<double> bw(nc);
+  out.far_r.resize(nc);
+  for (int c = 0; c < nc; ++c) {
+    const double th = kPi * (c + 0.5) / nc;
+    out.far_r[c] = 2.0 * std::cos(th);
+    bw[c] = (c % 2 == 0 ? 1.0 : -1.0) * std::sin(th);
+  }
+  for (int c = 0; c < nc / 2; ++c) out.far_r[nc - 1 - c] = -out.far_r[c];
+  if (nc % 2 == 1) out.far_r[nc / 2] = 0.0;
+  out.far_interp = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(nb) * nb, nc);
+  std::vector<double> f(nc);
+  for (int j = 0; j < nb; ++j) {
+    for (int i = 0; i < nb; ++i) {
+      const double r = mesh.x(i) - mesh.x(j);
+      const Eigen::Index row = i + static_cast<Eigen::Index>(nb) * j;
+      double den = 0.0;
+      int exact = -1;
+      for (int c = 0; c < nc; ++c) {
+        const double dr = r - out.far_r[c];
+        if (dr == 0.0) {
+          exact = c;
+          break;
+        }
+        f[c] = bw[c] / dr;
+        den += f[c];
+      }
+      if (exact >= 0) {
+        out.far_interp(row, exact) = mesh.w(j);
+      } else {
+        for (int c = 0; c < nc; ++c) out.far_interp(row, c) = mesh.w(j) * f[c] / den;
+      }
+    }
+  }
+}
+
+std::shared_ptr<const SigmaFree> build_sigma_free(const CascadeGeometry& g, const Resolution& res,
+                                                  bool isolated) {
   const double h = scaled_panel_length(g, res.max_panel_length);
   const bool contour = res.image_sum == ImageSum::contour;
-  FarImages far;
-  if (contour && !isolated) far = far_image_contour(g, res);
-  // Windowed: images 1..N-1 with weights; contour: images 1..Q0 in full.
-  const int n_img = isolated ? 0 : (contour ? far.first_far : res.images);
+  // Windowed: images 1..N-1; contour: images 1..Q0 in full, the rest on the contour.
+  const int n_img = isolated ? 0 : (contour ? first_far_image(g, res) : res.images);
   // Sheet -q is needed on blade 0 up to x = 2 + q delta_minus.
   const int deepest = contour ? n_img - 1 : n_img;
   const double wake_end = isolated ? 2.0 : 2.0 + deepest * g.delta_minus + 1e-9;
-  Mesh mesh(isolated ? std::vector<double>{0.0, 2.0} : breakpoints(g, 1e-9), h, wake_end,
-            res.nodes_per_panel);
+  auto out = std::make_shared<SigmaFree>(
+      Mesh(isolated ? std::vector<double>{0.0, 2.0} : breakpoints(g, 1e-9), h, wake_end,
+           res.nodes_per_panel));
+  const Mesh& mesh = out->mesh;
   const int nb = mesh.n_blade(), nt = mesh.n_total();
   const int p = mesh.p();
-
-  Eigen::VectorXcd w_plunge(nb), w_pitch(nb);
-  for (int i = 0; i < nb; ++i) {
-    w_plunge[i] = Complex(0.0, -g.k);
-    w_pitch[i] = Complex(-1.0, -g.k * (mesh.x(i) - g.pivot_x));
-  }
-  const Eigen::MatrixXcd to_p = pressure_matrix(g, mesh);
-  if (isolated) {
-    Eigen::VectorXcd pp = to_p * w_plunge, pa = to_p * w_pitch;
-    return {std::move(mesh), pp, pa};
-  }
+  out->to_p = pressure_matrix(g, mesh);
+  if (isolated) return out;
+  out->from_p = out->to_p.partialPivLu().inverse();
+  if (contour) far_kernel_interpolation(mesh, far_kernel_points(g, res), *out);
 
   // Wake: a_j + int_0^{x_j} a H(x_j - xi) dxi = 0, marched panel by panel.
   Eigen::MatrixXcd all(nt, nb);  // node values in terms of blade unknowns
@@ -702,116 +757,178 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
   // phase e^{-i nu (X - xi)} is split so the inner loop is real Bessel work.
   std::vector<Complex> node_phase(nt);
   for (int j = 0; j < nt; ++j) node_phase[j] = mesh.w(j) * std::polar(1.0, g.nu * mesh.x(j));
-  std::vector<double> win;
-  if (contour)
-    win.assign(static_cast<std::size_t>(n_img) + 1, 1.0);
-  else
-    win = window_weights(n_img, image_margin(g));
-  Eigen::MatrixXcd inter(nb, nt);
-  inter.setZero();
+  // One matrix per image n (downwash on blade 0 per unit blade downwash),
+  // without its phase e^{i n sigma}: blades above (n > 0) while their
+  // reflected waves reach the chord, blades below down to -(n_img - 1).
+  int n_above = 0;
+  while (2.0 - (n_above + 1) * g.delta_plus > 0.0) ++n_above;
+  std::vector<int> image_ids;
+  for (int n = 1; n <= n_above; ++n) image_ids.push_back(n);
+  for (int q = 1; q < n_img; ++q) image_ids.push_back(-q);
+  // Node values of the sheet downwash per unit blade pressure.
+  const Eigen::MatrixXcd response = all * out->from_p;
   Row row = Row::Zero(nt);
-  for (int i = 0; i < nb; ++i) {
-    row.setZero();
-    const double xi = mesh.x(i);
-    auto add_image = [&](int n, Complex weight) {
-      const double y = std::abs(n) * g.d;
-      const double big_x = xi - n * g.e;
-      const double u = big_x - g.beta * y;
-      if (u <= 0.0) return;
-      add_point(mesh, row, u, weight * std::polar(1.0, -g.nu * g.beta * y));
-      if (g.lambda <= 0.0) return;
-      const double by = g.beta * y;
-      const Complex factor = weight * (-g.lambda * g.lambda * by) * std::polar(1.0, -g.nu * big_x);
-      const int last = mesh.find_panel(u);
-      const int full_end = mesh.panels()[last].first;
-      for (int j = 0; j < full_end; ++j) {
-        const double du = u - mesh.x(j);
-        row[j] += factor * node_phase[j] * j1_over_z(g.lambda * std::sqrt(du * (du + 2.0 * by)));
-      }
-      const Panel& pn = mesh.panels()[last];
-      const double ub = std::min(u, pn.b);
-      if (ub <= pn.a) return;
-      double lag[kMaxNodes];
-      for (int m = 0; m < p; ++m) {
-        const double t = 0.5 * (pn.a + ub) + 0.5 * (ub - pn.a) * rule.t[m];
-        const double du = u - t;
-        const Complex v = factor * (0.5 * (ub - pn.a) * rule.w[m]) * std::polar(1.0, g.nu * t) *
-                          j1_over_z(g.lambda * std::sqrt(du * (du + 2.0 * by)));
-        mesh.lagrange(last, t, lag);
-        for (int k = 0; k < p; ++k) row[pn.first + k] += v * lag[k];
-      }
-    };
-    for (int n = 1; xi - n * g.delta_plus > 0.0; ++n) add_image(n, std::polar(1.0, n * g.sigma));
-    for (int q = 1; q < n_img; ++q) add_image(-q, win[q] * std::polar(1.0, -q * g.sigma));
-    inter.row(i) = row;
-  }
-  Eigen::MatrixXcd system = inter * all;
-  if (contour) {
-    // The far kernel K_far(r), r = x - xi in [-2, 2], is analytic there (the
-    // far images' Mach lines strike upstream of r = -2 - rate), so it is
-    // sampled at Chebyshev points and interpolated to the node pairs.
-    const int nc = far.chebyshev_points;
-    std::vector<double> rc(nc), bw(nc);
-    std::vector<Complex> kc(nc, Complex(0.0, 0.0));
-    for (int c = 0; c < nc; ++c) {
-      const double th = kPi * (c + 0.5) / nc;
-      rc[c] = 2.0 * std::cos(th);
-      bw[c] = (c % 2 == 0 ? 1.0 : -1.0) * std::sin(th);
+  for (int n : image_ids) {
+    // Only nodes up to x = 2 - n e - beta |n| d (the trailing edge's upstream
+    // Mach line) are reached.
+    const double reach = 2.0 - n * g.e - g.beta * std::abs(n) * g.d;
+    const int cols = std::min(nt, mesh.panels()[mesh.find_panel(reach)].first + p);
+    Eigen::MatrixXcd inter = Eigen::MatrixXcd::Zero(nb, nt);
+    for (int i = 0; i < nb; ++i) {
+      row.setZero();
+      const double xi = mesh.x(i);
+      auto add_image = [&](Complex weight) {
+        const double y = std::abs(n) * g.d;
+        const double big_x = xi - n * g.e;
+        const double u = big_x - g.beta * y;
+        if (u <= 0.0) return;
+        add_point(mesh, row, u, weight * std::polar(1.0, -g.nu * g.beta * y));
+        if (g.lambda <= 0.0) return;
+        const double by = g.beta * y;
+        const Complex factor =
+            weight * (-g.lambda * g.lambda * by) * std::polar(1.0, -g.nu * big_x);
+        const int last = mesh.find_panel(u);
+        const int full_end = mesh.panels()[last].first;
+        for (int j = 0; j < full_end; ++j) {
+          const double du = u - mesh.x(j);
+          row[j] += factor * node_phase[j] * j1_over_z(g.lambda * std::sqrt(du * (du + 2.0 * by)));
+        }
+        const Panel& pn = mesh.panels()[last];
+        const double ub = std::min(u, pn.b);
+        if (ub <= pn.a) return;
+        double lag[kMaxNodes];
+        for (int m = 0; m < p; ++m) {
+          const double t = 0.5 * (pn.a + ub) + 0.5 * (ub - pn.a) * rule.t[m];
+          const double du = u - t;
+          const Complex v = factor * (0.5 * (ub - pn.a) * rule.w[m]) * std::polar(1.0, g.nu * t) *
+                            j1_over_z(g.lambda * std::sqrt(du * (du + 2.0 * by)));
+          mesh.lagrange(last, t, lag);
+          for (int k = 0; k < p; ++k) row[pn.first + k] += v * lag[k];
+        }
+      };
+      add_image(1.0);
+      inter.row(i) = row;
     }
+    out->images.push_back({n, inter.leftCols(cols) * response.topRows(cols)});
+  }
+  return out;
+}
+
+// Small per-thread cache of the phase-free parts (the framework evaluates all
+// phases of a strip, at each rung of the ladder, on whichever thread).
+std::shared_ptr<const SigmaFree> sigma_free(const CascadeGeometry& g, const Resolution& res,
+                                            bool isolated) {
+  struct Entry {
+    std::array<double, 10> key;
+    std::shared_ptr<const SigmaFree> value;
+  };
+  thread_local std::vector<Entry> cache;
+  const std::array<double, 10> key = {g.mach,
+                                      g.k,
+                                      g.e,
+                                      g.d,
+                                      double(res.nodes_per_panel),
+                                      res.max_panel_length,
+                                      double(res.image_sum == ImageSum::contour),
+                                      double(res.images),
+                                      res.far_decay,
+                                      double(isolated)};
+  for (const Entry& e : cache)
+    if (e.key == key) return e.value;
+  auto value = build_sigma_free(g, res, isolated);
+  constexpr std::size_t kEntries = 8;
+  if (cache.size() >= kEntries) cache.erase(cache.begin());
+  cache.push_back({key, value});
+  return value;
+}
+
+struct Discrete {
+  std::shared_ptr<const SigmaFree> parts;
+  Eigen::VectorXcd p_plunge, p_pitch;  // own upper-surface pressure at the blade nodes
+};
+
+Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
+  const auto parts = sigma_free(g, res, isolated);
+  const Mesh& mesh = parts->mesh;
+  const Eigen::MatrixXcd& to_p = parts->to_p;
+  const int nb = mesh.n_blade();
+  Eigen::VectorXcd w_plunge(nb), w_pitch(nb);
+  for (int i = 0; i < nb; ++i) {
+    w_plunge[i] = Complex(0.0, -g.k);
+    w_pitch[i] = Complex(-1.0, -g.k * (mesh.x(i) - g.pivot_x));
+  }
+  if (isolated) return {parts, to_p * w_plunge, to_p * w_pitch};
+
+  const bool contour = res.image_sum == ImageSum::contour;
+  std::vector<double> win;
+  if (!contour) win = window_weights(res.images, image_margin(g));
+  Eigen::MatrixXcd system = parts->from_p;
+  for (const auto& [n, influence] : parts->images) {
+    const double weight = (n < 0 && !contour) ? win[-n] : 1.0;
+    system += (weight * std::polar(1.0, n * g.sigma)) * influence;
+  }
+  if (contour) {
+    const FarImages far = far_image_contour(g, res);
+    // The far kernel K_far(r), r = x - xi in [-2, 2], is analytic there (the
+    // far images' Mach lines strike upstream of r = -2 - rate): sampled at
+    // Chebyshev points, interpolated to the node pairs by the cached weights.
+    const std::vector<double>& rc = parts->far_r;
+    const int nc = static_cast<int>(rc.size());
+    Eigen::VectorXd kc_re(nc), kc_im(nc);
     // e^{s r}: on the vertical segment Re s is fixed, on each ray Im s is, so
     // one factor is shared and the other is a real exponential or a sincos.
-    for (int c = 0; c < nc; ++c) {
-      Complex vertical(0.0, 0.0), general(0.0, 0.0);
-      Complex ray_sum[2] = {Complex(0.0, 0.0), Complex(0.0, 0.0)};
+    // The sample points come in pairs r, -r (c and nc - 1 - c): e^{-s r} is the
+    // conjugate (vertical segment) or reciprocal of e^{s r}.
+    for (int c = 0; c < (nc + 1) / 2; ++c) {
+      const int mirror = nc - 1 - c;
+      Complex vertical[2] = {}, general[2] = {}, ray_sum[2][2] = {};
       double ray_im[2] = {0.0, 0.0};
       for (const ContourNode& node : far.nodes) {
         if (node.kind == 0) {
-          vertical += node.weight * std::polar(1.0, node.s.imag() * rc[c]);
+          const Complex e = std::polar(1.0, node.s.imag() * rc[c]);
+          vertical[0] += node.weight * e;
+          vertical[1] += node.weight * std::conj(e);
         } else if (node.kind == 3) {
-          general += node.weight * std::exp(node.s * rc[c]);
+          const Complex e = std::exp(node.s * rc[c]);
+          general[0] += node.weight * e;
+          general[1] += node.weight / e;
         } else {
-          ray_sum[node.kind - 1] += node.weight * std::exp(node.s.real() * rc[c]);
+          const double e = std::exp(node.s.real() * rc[c]);
+          ray_sum[node.kind - 1][0] += node.weight * e;
+          ray_sum[node.kind - 1][1] += node.weight / e;
           ray_im[node.kind - 1] = node.s.imag();
         }
       }
-      kc[c] = general + std::exp(far.eps * rc[c]) * vertical +
-              std::polar(1.0, ray_im[0] * rc[c]) * ray_sum[0] +
-              std::polar(1.0, ray_im[1] * rc[c]) * ray_sum[1];
-    }
-    Eigen::MatrixXcd k_far(nb, nb);
-    for (int i = 0; i < nb; ++i) {
-      for (int j = 0; j < nb; ++j) {
-        const double r = mesh.x(i) - mesh.x(j);
-        Complex num(0.0, 0.0);
-        double den = 0.0;
-        int exact = -1;
-        for (int c = 0; c < nc; ++c) {
-          const double dr = r - rc[c];
-          if (dr == 0.0) {
-            exact = c;
-            break;
-          }
-          const double f = bw[c] / dr;
-          num += f * kc[c];
-          den += f;
-        }
-        k_far(i, j) = mesh.w(j) * (exact >= 0 ? kc[exact] : num / den);
+      for (int side = 0; side < (c == mirror ? 1 : 2); ++side) {
+        const double r = side == 0 ? rc[c] : -rc[c];
+        const Complex kc = general[side] + std::exp(far.eps * r) * vertical[side] +
+                           std::polar(1.0, ray_im[0] * r) * ray_sum[0][side] +
+                           std::polar(1.0, ray_im[1] * r) * ray_sum[1][side];
+        const int at = side == 0 ? c : mirror;
+        kc_re[at] = kc.real();
+        kc_im[at] = kc.imag();
       }
     }
-    system += k_far * to_p;
+    const Eigen::VectorXd k_re = parts->far_interp * kc_re, k_im = parts->far_interp * kc_im;
+    Eigen::MatrixXcd k_far(nb, nb);
+    for (int j = 0; j < nb; ++j)
+      for (int i = 0; i < nb; ++i) {
+        const Eigen::Index row = i + static_cast<Eigen::Index>(nb) * j;
+        k_far(i, j) = Complex(k_re[row], k_im[row]);
+      }
+    system += k_far;
   }
-  system.diagonal().array() += 1.0;
   auto lu = system.partialPivLu();
-  Eigen::VectorXcd pp = to_p * lu.solve(w_plunge), pa = to_p * lu.solve(w_pitch);
-  return {std::move(mesh), pp, pa};
+  return {parts, lu.solve(w_plunge), lu.solve(w_pitch)};
 }
 
 AeroCoefficients loads(const CascadeGeometry& g, const Discrete& s) {
   // Delta p = p_lower - p_upper = -2 p (the other sheets' fields are
   // continuous across blade 0); Gauss quadrature on the blade panels.
   Complex lift_h(0.0, 0.0), lift_a(0.0, 0.0), mom_h(0.0, 0.0), mom_a(0.0, 0.0);
-  for (int i = 0; i < s.mesh.n_blade(); ++i) {
-    const double w = -2.0 * s.mesh.w(i), arm = g.pivot_x - s.mesh.x(i);
+  const Mesh& mesh = s.parts->mesh;
+  for (int i = 0; i < mesh.n_blade(); ++i) {
+    const double w = -2.0 * mesh.w(i), arm = g.pivot_x - mesh.x(i);
     lift_h += w * s.p_plunge[i];
     lift_a += w * s.p_pitch[i];
     mom_h += w * arm * s.p_plunge[i];

@@ -116,8 +116,14 @@ if bt and bt["boundary"]:
     rows.append(("Tuned design point (4267 rpm, M_ax 0.55) lies well inside the unstable region",
                  "tuned boundary at M_ax 0.55: %.0f rpm" % (flutter_speed * 60 / 2 / math.pi),
                  verdict(flutter_speed < design_speed)))
+    jumps = [p for p in bt["boundary"] if p.get("crossing") == "jump"]
+    why = ""
+    if jumps:
+        causes = sorted({p["jump"].split("aerodynamics change at ")[-1] for p in jumps if "aerodynamics change at" in p.get("jump", "")})
+        why = "; %d of %d points are jumps of mu across zero where the transonic rule switches a strip (%s)" % (
+            len(jumps), len(bt["boundary"]), " / ".join(causes) or "cause not identified")
     rows.append(("Tip relative Mach along the tuned boundary about 1.15",
-                 "%.2f to %.2f (mean %.2f)" % (min(tips), max(tips), sum(tips) / len(tips)),
+                 "%.2f to %.2f (mean %.2f)%s" % (min(tips), max(tips), sum(tips) / len(tips), why),
                  verdict(abs(sum(tips) / len(tips) - 1.15) < 0.1)))
 if bm and bm["boundary"]:
     tips = [p["tip_relative_mach"] for p in bm["boundary"]]
@@ -127,7 +133,9 @@ if bm and bm["boundary"]:
     if bt and bt["boundary"]:
         right = all(speed_at(bm["boundary"], p["axial_mach"]) > p["rotor_speed_rad_s"]
                     for p in bt["boundary"] if not math.isnan(speed_at(bm["boundary"], p["axial_mach"])))
-        rows.append(("Mistuned boundary lies to the right (more stable) of the tuned one", "", verdict(right)))
+        rows.append(("Mistuned boundary lies to the right (more stable) of the tuned one",
+                 "at every axial Mach number of both" if right else "not at every axial Mach number",
+                 verdict(right)))
     even = 0
     for p in bm["boundary"]:
         part = p["blade_participation"]

@@ -5,6 +5,8 @@
 #include <atomic>
 #include <boost/math/tools/toms748_solve.hpp>
 #include <cmath>
+#include <iomanip>
+#include <map>
 #include <numbers>
 #include <sstream>
 #include <thread>
@@ -24,6 +26,9 @@ constexpr double kRpmPerRadS = 60.0 / (2.0 * std::numbers::pi);
 struct Evaluation {
   double mu_bar = 0.0;
   CascadeMode critical;
+  std::vector<std::string> strip_theories;  ///< "theory at M x" per strip
+  std::vector<std::string> strip_rules;     ///< theory and transonic rule applied, per strip
+  std::vector<double> strip_span;
 };
 
 Evaluation least_stable(const model::Study& study, double rotor_speed_rad_s, double axial_mach,
@@ -37,7 +42,49 @@ Evaluation least_stable(const model::Study& study, double rotor_speed_rad_s, dou
   Evaluation e;
   e.critical = r.modes[r.least_stable];
   e.mu_bar = e.critical.summary.mu_bar;
+  for (const auto& strip : r.strips) {
+    std::ostringstream theory;
+    theory << strip.theory << " at M " << std::setprecision(4) << strip.mach_used;
+    e.strip_theories.push_back(theory.str());
+    e.strip_rules.push_back(strip.theory + " | " + strip.rule);
+  }
+  for (const auto& strip : r.strips) e.strip_span.push_back(strip.span_fraction);
   return e;
+}
+
+// Where the least stable mu_bar jumps across zero, says so and names the
+// strips whose aerodynamic theory or transonic rule changes there (the rule
+// switches a strip from the subsonic theory at its upper limit to the
+// supersonic theory at its lower limit). A jump: the change across the final
+// bracket [a, b] is ten times what the slopes on either side (secants through
+// the two evaluations nearest the bracket on that side) explain.
+std::string describe_jump(const std::map<double, Evaluation>& seen, double a, double b) {
+  const auto ia = seen.find(a), ib = seen.find(b);
+  if (ia == seen.end() || ib == seen.end()) return "";
+  const Evaluation& below = ia->second;
+  const Evaluation& above = ib->second;
+  double slope = 0.0;
+  if (ia != seen.begin()) {
+    const auto left = std::prev(ia);
+    slope = std::max(slope, std::abs((below.mu_bar - left->second.mu_bar) / (a - left->first)));
+  }
+  if (const auto right = std::next(ib); right != seen.end())
+    slope = std::max(slope, std::abs((right->second.mu_bar - above.mu_bar) / (right->first - b)));
+  const double jump = above.mu_bar - below.mu_bar;
+  if (std::abs(jump) <= 10.0 * slope * (b - a) + 1e-7) return "";
+  std::ostringstream os;
+  os << "mu_bar jumps from " << results::format_number(below.mu_bar) << " to "
+     << results::format_number(above.mu_bar) << " across the crossing (not a smooth root)";
+  std::string changed;
+  for (std::size_t i = 0; i < below.strip_theories.size() && i < above.strip_theories.size(); ++i) {
+    if (below.strip_rules[i] == above.strip_rules[i]) continue;
+    std::ostringstream span;
+    span << std::setprecision(3) << below.strip_span[i];
+    changed += (changed.empty() ? "" : "; ") + std::string("span ") + span.str() + ": " +
+               below.strip_theories[i] + " -> " + above.strip_theories[i];
+  }
+  if (!changed.empty()) os << "; aerodynamics change at " << changed;
+  return os.str();
 }
 
 struct BoundaryPoint {
@@ -48,6 +95,7 @@ struct BoundaryPoint {
   double axial_mach = 0.0;
   CascadeMode critical;
   int evaluations = 0;
+  std::string jump;  ///< non-empty when mu_bar is discontinuous at the crossing
 };
 
 BoundaryPoint find_crossing(const model::Study& study, bool over_speed, double fixed, double lo,
@@ -55,10 +103,13 @@ BoundaryPoint find_crossing(const model::Study& study, bool over_speed, double f
                             const CascadeModesSettings& settings) {
   BoundaryPoint point;
   point.fixed = fixed;
+  std::map<double, Evaluation> seen;
   auto f = [&](double x) {
     ++point.evaluations;
-    return over_speed ? least_stable(study, x, fixed, settings)
-                      : least_stable(study, fixed, x, settings);
+    Evaluation e = over_speed ? least_stable(study, x, fixed, settings)
+                              : least_stable(study, fixed, x, settings);
+    seen[x] = e;
+    return e;
   };
   std::vector<double> xs(scan_points);
   for (int i = 0; i < scan_points; ++i) xs[i] = lo + (hi - lo) * i / (scan_points - 1);
@@ -81,6 +132,7 @@ BoundaryPoint find_crossing(const model::Study& study, bool over_speed, double f
       }
       const double x = 0.5 * (a + b);
       const Evaluation at = f(x);
+      point.jump = describe_jump(seen, a, b);
       point.found = true;
       point.critical = at.critical;
       point.rotor_speed_rad_s = over_speed ? x : fixed;
@@ -128,7 +180,7 @@ void run_boundary(AnalysisRun& run) {
   csv.columns = {
       "axial_mach",           "rotor_speed_rad_s", "rotor_speed_rpm", "tip_relative_mach",
       "flutter_frequency_hz", "ibpa_deg",          "family",          "mu_bar_check",
-      "evaluations"};
+      "evaluations",          "crossing"};
   results::Json boundary = results::Json::array();
   results::Json missing = results::Json::array();
   results::Json changes = results::Json::array();
@@ -149,12 +201,12 @@ void run_boundary(AnalysisRun& run) {
     op.speed_of_sound_m_s = run.study.operating_point.value_or(OperatingPoint{}).speed_of_sound_m_s;
     const double tip_mach = model::tip_relative_mach(op, geometry.tip_radius_m);
     const auto& s = pt.critical.summary;
-    csv.add_row({results::format_number(pt.axial_mach),
-                 results::format_number(pt.rotor_speed_rad_s),
-                 results::format_number(pt.rotor_speed_rad_s * kRpmPerRadS),
-                 results::format_number(tip_mach), results::format_number(s.frequency_hz),
-                 results::format_number(s.ibpa_deg), to_string(s.family),
-                 results::format_number(s.mu_bar), std::to_string(pt.evaluations)});
+    csv.add_row(
+        {results::format_number(pt.axial_mach), results::format_number(pt.rotor_speed_rad_s),
+         results::format_number(pt.rotor_speed_rad_s * kRpmPerRadS),
+         results::format_number(tip_mach), results::format_number(s.frequency_hz),
+         results::format_number(s.ibpa_deg), to_string(s.family), results::format_number(s.mu_bar),
+         std::to_string(pt.evaluations), pt.jump.empty() ? "smooth" : "jump"});
     results::Json j = results::Json::object();
     j.set("axial_mach", pt.axial_mach);
     j.set("rotor_speed_rad_s", pt.rotor_speed_rad_s);
@@ -165,6 +217,12 @@ void run_boundary(AnalysisRun& run) {
     j.set("family", to_string(s.family));
     j.set("blade_participation", results::Json::numbers(s.blade_participation));
     j.set("evaluations", pt.evaluations);
+    j.set("crossing", pt.jump.empty() ? "smooth" : "jump");
+    if (!pt.jump.empty()) {
+      j.set("jump", pt.jump);
+      run.progress.report("flutter_boundary: at " + results::format_number(pt.fixed) + ": " +
+                          pt.jump);
+    }
     boundary.push(std::move(j));
     std::ostringstream mode;
     mode << to_string(s.family) << " at IBPA " << s.ibpa_deg << " deg";

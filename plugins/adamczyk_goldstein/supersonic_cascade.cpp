@@ -656,9 +656,18 @@ Eigen::MatrixXcd pressure_matrix(const CascadeGeometry& g, const Mesh& mesh) {
 struct SigmaFree {
   explicit SigmaFree(Mesh m) : mesh(std::move(m)) {}
   Mesh mesh;
-  Eigen::MatrixXcd to_p;                                 // P: p = P a on the blade nodes
-  Eigen::MatrixXcd from_p;                               // P^{-1} (not for the isolated plate)
-  std::vector<std::pair<int, Eigen::MatrixXcd>> images;  // (n, T_n P^{-1}, without e^{i n sigma})
+  Eigen::MatrixXcd to_p;    // P: p = P a on the blade nodes
+  Eigen::MatrixXcd from_p;  // P^{-1} (not for the isolated plate)
+  // Per image n: its rows (downwash on blade 0 per unit sheet downwash at
+  // the mesh nodes it reaches), without e^{i n sigma}.
+  struct Image {
+    int n;
+    Eigen::MatrixXcd rows;       // nb x (nodes reached)
+    Eigen::MatrixXcd influence;  // rows * response: T_n P^{-1}, made at the second phase
+  };
+  std::vector<Image> images;
+  Eigen::MatrixXcd response;  // sheet downwash at all nodes per unit blade pressure
+  int solves = 0;             // phases solved with this part (decides when T_n pay off)
   // Far kernel (contour only): sample points r_c on [-2, 2] and the weights
   // mapping the samples to w_j K_far(x_i - x_j), row i + nb j.
   std::vector<double> far_r;
@@ -704,8 +713,8 @@ void far_kernel_interpolation(const Mesh& mesh, int nc, SigmaFree& out) {
   }
 }
 
-std::shared_ptr<const SigmaFree> build_sigma_free(const CascadeGeometry& g, const Resolution& res,
-                                                  bool isolated) {
+std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Resolution& res,
+                                            bool isolated) {
   const double h = scaled_panel_length(g, res.max_panel_length);
   const bool contour = res.image_sum == ImageSum::contour;
   // Windowed: images 1..N-1; contour: images 1..Q0 in full, the rest on the contour.
@@ -766,7 +775,7 @@ std::shared_ptr<const SigmaFree> build_sigma_free(const CascadeGeometry& g, cons
   for (int n = 1; n <= n_above; ++n) image_ids.push_back(n);
   for (int q = 1; q < n_img; ++q) image_ids.push_back(-q);
   // Node values of the sheet downwash per unit blade pressure.
-  const Eigen::MatrixXcd response = all * out->from_p;
+  out->response = all * out->from_p;
   Row row = Row::Zero(nt);
   for (int n : image_ids) {
     // Only nodes up to x = 2 - n e - beta |n| d (the trailing edge's upstream
@@ -809,18 +818,18 @@ std::shared_ptr<const SigmaFree> build_sigma_free(const CascadeGeometry& g, cons
       add_image(1.0);
       inter.row(i) = row;
     }
-    out->images.push_back({n, inter.leftCols(cols) * response.topRows(cols)});
+    out->images.push_back({n, inter.leftCols(cols), {}});
   }
   return out;
 }
 
 // Small per-thread cache of the phase-free parts (the framework evaluates all
 // phases of a strip, at each rung of the ladder, on whichever thread).
-std::shared_ptr<const SigmaFree> sigma_free(const CascadeGeometry& g, const Resolution& res,
-                                            bool isolated) {
+std::shared_ptr<SigmaFree> sigma_free(const CascadeGeometry& g, const Resolution& res,
+                                      bool isolated) {
   struct Entry {
     std::array<double, 10> key;
-    std::shared_ptr<const SigmaFree> value;
+    std::shared_ptr<SigmaFree> value;
   };
   thread_local std::vector<Entry> cache;
   const std::array<double, 10> key = {g.mach,
@@ -843,7 +852,7 @@ std::shared_ptr<const SigmaFree> sigma_free(const CascadeGeometry& g, const Reso
 }
 
 struct Discrete {
-  std::shared_ptr<const SigmaFree> parts;
+  std::shared_ptr<SigmaFree> parts;
   Eigen::VectorXcd p_plunge, p_pitch;  // own upper-surface pressure at the blade nodes
 };
 
@@ -863,9 +872,23 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
   std::vector<double> win;
   if (!contour) win = window_weights(res.images, image_margin(g));
   Eigen::MatrixXcd system = parts->from_p;
-  for (const auto& [n, influence] : parts->images) {
+  auto phase = [&](int n) {
     const double weight = (n < 0 && !contour) ? win[-n] : 1.0;
-    system += (weight * std::polar(1.0, n * g.sigma)) * influence;
+    return weight * std::polar(1.0, n * g.sigma);
+  };
+  // A single phase costs one product (phased rows times the response); from
+  // the second phase on, the per-image products T_n are made once and reused.
+  if (++parts->solves == 1) {
+    Eigen::MatrixXcd rows = Eigen::MatrixXcd::Zero(nb, parts->response.rows());
+    for (const auto& image : parts->images)
+      rows.leftCols(image.rows.cols()) += phase(image.n) * image.rows;
+    system += rows * parts->response;
+  } else {
+    for (auto& image : parts->images) {
+      if (image.influence.size() == 0)
+        image.influence = image.rows * parts->response.topRows(image.rows.cols());
+      system += phase(image.n) * image.influence;
+    }
   }
   if (contour) {
     const FarImages far = far_image_contour(g, res);
@@ -1050,7 +1073,7 @@ AeroCoefficients SupersonicCascade::evaluate(const AeroCase& c) const {
     double panel;
     int contour;
   };
-  static constexpr Rung kLadder[] = {{6, 0.7, 8}, {8, 0.5, 10}, {10, 0.35, 14}, {12, 0.25, 18}};
+  static constexpr Rung kLadder[] = {{6, 0.7, 8}, {8, 0.7, 10}, {10, 0.5, 14}, {12, 0.35, 18}};
   const double tol = options_.tolerance;
   auto at = [&](const Rung& rung) {
     Resolution r;

@@ -210,7 +210,7 @@ TEST(Cli, FlutterBoundaryFindsRootsOfMu) {
   const std::string csv = read_text(dir / "out" / "boundary.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "axial_mach,rotor_speed_rad_s,rotor_speed_rpm,tip_relative_mach,flutter_frequency_hz,"
-            "ibpa_deg,family,mu_bar_check,evaluations");
+            "ibpa_deg,family,mu_bar_check,evaluations,crossing");
   std::istringstream lines(csv);
   std::string line;
   std::getline(lines, line);
@@ -219,7 +219,9 @@ TEST(Cli, FlutterBoundaryFindsRootsOfMu) {
     std::vector<std::string> f;
     std::stringstream fields(line);
     for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
-    ASSERT_EQ(f.size(), 9u);
+    ASSERT_EQ(f.size(), 10u);
+    // All strips subsonic, one theory throughout: mu_bar is smooth in speed.
+    EXPECT_EQ(f[9], "smooth");
     speeds.push_back(std::stod(f[1]));
     EXPECT_LT(std::abs(std::stod(f[7])), 1e-4) << "mu_bar at the boundary";
     const double ibpa = std::stod(f[5]);
@@ -230,5 +232,25 @@ TEST(Cli, FlutterBoundaryFindsRootsOfMu) {
   EXPECT_GT(speeds[0], speeds[1]);
   EXPECT_GT(speeds[1], speeds[2]);
   EXPECT_TRUE(fs::exists(dir / "out" / "boundary.png"));
+}
+
+// Where the transonic rule switches a strip from one theory to the other,
+// mu_bar jumps; the boundary reports the crossing as a jump and names the
+// strip and the two theories.
+TEST(Cli, FlutterBoundaryReportsJumpAtTransonicRuleSwitch) {
+  const fs::path dir = fresh_dir("boundary_jump");
+  const std::string config =
+      std::string(ASTROMIC_SOURCE_DIR) + "/tests/framework/configs/transonic_rule_jump.toml";
+  const auto r = run_cli("run '" + config + "' -o out", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string csv = read_text(dir / "out" / "boundary.csv");
+  const std::string row = csv.substr(csv.find('\n') + 1);
+  EXPECT_NE(row.find(",jump"), std::string::npos) << csv;
+  const double speed = std::stod(row.substr(row.find(',') + 1));
+  EXPECT_GT(speed, 315.0);
+  EXPECT_LT(speed, 328.0);
+  const std::string json = read_text(dir / "out" / "results.json");
+  EXPECT_NE(json.find("smith_subsonic at M 0.9 -> adamczyk_goldstein at M 1.1"), std::string::npos)
+      << json;
 }
 }  // namespace

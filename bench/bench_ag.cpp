@@ -28,6 +28,45 @@ void BM_EvaluateConverged(benchmark::State& state) {
 }
 BENCHMARK(BM_EvaluateConverged)->Arg(4)->Arg(6)->Unit(benchmark::kMillisecond);
 
+// A strip not seen before (its reduced frequency changes every iteration):
+// the phase-free part is rebuilt each time, as in a frequency iteration.
+void BM_EvaluateConvergedNewStrip(benchmark::State& state) {
+  const astromic::supersonic::SupersonicCascade model;
+  astromic::AeroCase c = paper_tip_case();
+  int i = 0;
+  for (auto _ : state) {
+    c.reduced_frequency = 0.38 * (1.0 + 1e-6 * (++i));
+    benchmark::DoNotOptimize(model.evaluate(c));
+  }
+}
+BENCHMARK(BM_EvaluateConvergedNewStrip)->Unit(benchmark::kMillisecond);
+
+// The paper's five supersonic design-point strips x 28 phases (the first,
+// M_eff 1.01, at M 1.1 by the transonic rule), as the framework asks for them.
+void BM_DesignPointSupersonicStrips(benchmark::State& state) {
+  const double mach[5] = {1.1, 1.142, 1.269, 1.371, 1.434};
+  const double stagger_deg[5] = {57.7, 61.0, 64.0, 66.5, 68.0};
+  const double gap[5] = {0.6, 0.66, 0.72, 0.78, 0.84};
+  const double k[5] = {0.46, 0.44, 0.42, 0.40, 0.38};
+  const astromic::supersonic::SupersonicCascade model;
+  int sweep = 0;
+  for (auto _ : state) {
+    ++sweep;
+    for (int s = 0; s < 5; ++s) {
+      astromic::AeroCase c;
+      c.mach = mach[s];
+      c.stagger_rad = stagger_deg[s] * M_PI / 180.0;
+      c.gap_chord = gap[s];
+      c.reduced_frequency = k[s] * (1.0 + 1e-6 * sweep);  // a new strip each sweep
+      for (int p = 0; p < 28; ++p) {
+        c.ibpa_rad = 2.0 * M_PI * p / 28.0;
+        benchmark::DoNotOptimize(model.evaluate(c));
+      }
+    }
+  }
+}
+BENCHMARK(BM_DesignPointSupersonicStrips)->Unit(benchmark::kMillisecond);
+
 // One solve at the base discretisation (contour far-image sum), no error estimate.
 void BM_EvaluateBaseResolution(benchmark::State& state) {
   astromic::supersonic::Resolution r;
@@ -40,7 +79,8 @@ void BM_EvaluateBaseResolution(benchmark::State& state) {
 }
 BENCHMARK(BM_EvaluateBaseResolution)->Unit(benchmark::kMicrosecond);
 
-// The earlier method (all images in physical space, windowed), for comparison.
+// The earlier method (all images in physical space, windowed), for
+// comparison (repeated case: its phase-free part is cached too).
 void BM_EvaluateFixedWindow(benchmark::State& state) {
   astromic::supersonic::Resolution r;
   r.image_sum = astromic::supersonic::ImageSum::windowed;

@@ -53,6 +53,17 @@ void BM_GeneralSolveWithAero(benchmark::State& state) {
 }
 BENCHMARK(BM_GeneralSolveWithAero)->Unit(benchmark::kMillisecond);
 
+// The same problem reduced to standard form (LU of B, then zgeev).
+void BM_GeneralSolveWithAeroStandardForm(benchmark::State& state) {
+  const model::Study study = load("alternate_mistuned_design_point.toml",
+                                  {"solver.plugin=general_solver", "solver.method=lapack_standard"});
+  const auto cascade = model::assemble_cascade(study, *study.operating_point);
+  CascadeProblem problem;
+  model::solve_cascade(study, cascade, *study.operating_point, 1300.0, 1300.0, &problem);
+  for (auto _ : state) benchmark::DoNotOptimize(study.solver->solve(problem));
+}
+BENCHMARK(BM_GeneralSolveWithAeroStandardForm)->Unit(benchmark::kMillisecond);
+
 void BM_StabilityTunedDesignPoint(benchmark::State& state) {
   const model::Study study = load("tuned_design_point.toml");
   const auto settings = analyses::read_mode_settings(study.analysis_parameters);

@@ -18,9 +18,11 @@
 
 namespace astromic::eigen {
 
-enum class GeneralizedMethod { lapack_zggev, eigen_standard, lapack_standard };
+/// automatic: lapack_standard when B is well conditioned (reciprocal condition
+/// estimate above 1e-8), else lapack_zggev.
+enum class GeneralizedMethod { lapack_zggev, eigen_standard, lapack_standard, automatic };
 
-/// "lapack_zggev", "eigen_standard" or "lapack_standard".
+/// "lapack_zggev", "eigen_standard", "lapack_standard" or "auto".
 const char* to_string(GeneralizedMethod method);
 /// Inverse of to_string; throws astromic::ParameterError (key "method") otherwise.
 GeneralizedMethod parse_generalized_method(std::string_view name);

@@ -180,12 +180,14 @@ std::vector<ParameterSpec> solver_parameter_specs(bool with_symmetry_tolerance) 
       .name = "method",
       .type = ParameterType::string,
       .unit = "",
-      .default_value = std::string("lapack_zggev"),
+      .default_value = std::string("auto"),
       .minimum = std::nullopt,
       .maximum = std::nullopt,
-      .choices = {"lapack_zggev", "eigen_standard", "lapack_standard"},
+      .choices = {"auto", "lapack_zggev", "eigen_standard", "lapack_standard"},
       .description = "generalized eigensolver: LAPACK QZ (zggev), or LU reduction to B^-1 K "
-                     "followed by Eigen's complex Schur solver or by LAPACK zgeev (fastest)",
+                     "followed by Eigen's complex Schur solver or by LAPACK zgeev (fastest); "
+                     "auto: the zgeev reduction when B is well conditioned (reciprocal "
+                     "condition above 1e-8), else QZ",
       .required = false});
   if (with_symmetry_tolerance) {
     specs.push_back(ParameterSpec{

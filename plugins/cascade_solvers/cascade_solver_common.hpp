@@ -48,7 +48,7 @@ struct WavePencil {
 WavePencil wave_pencil(const CascadeProblem& problem, int dof);
 
 struct SolverOptions {
-  eigen::GeneralizedMethod method = eigen::GeneralizedMethod::lapack_zggev;
+  eigen::GeneralizedMethod method = eigen::GeneralizedMethod::automatic;
   double symmetry_tolerance = kDefaultSymmetryTolerance;
 };
 /// The descriptor's parameter table: `method`, and `symmetry_tolerance` for

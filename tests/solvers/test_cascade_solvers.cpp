@@ -23,9 +23,9 @@ using eigen::GeneralizedMethod;
 using Complex = std::complex<double>;
 
 constexpr double kTolerance = kDefaultSymmetryTolerance;
-constexpr GeneralizedMethod kMethods[] = {GeneralizedMethod::lapack_zggev,
-                                          GeneralizedMethod::eigen_standard,
-                                          GeneralizedMethod::lapack_standard};
+constexpr GeneralizedMethod kMethods[] = {
+    GeneralizedMethod::lapack_zggev, GeneralizedMethod::eigen_standard,
+    GeneralizedMethod::lapack_standard, GeneralizedMethod::automatic};
 
 class CascadeAllMethods : public ::testing::TestWithParam<GeneralizedMethod> {};
 INSTANTIATE_TEST_SUITE_P(Methods, CascadeAllMethods, ::testing::ValuesIn(kMethods),
@@ -349,9 +349,10 @@ TEST(PluginEntries, DescriptorsAndFactories) {
     EXPECT_FALSE(d.description.empty());
     ASSERT_EQ(d.parameters.size(), e.has_tolerance ? 2u : 1u);
     EXPECT_EQ(d.parameters[0].name, "method");
-    EXPECT_EQ(std::get<std::string>(*d.parameters[0].default_value), "lapack_zggev");
-    EXPECT_EQ(d.parameters[0].choices,
-              (std::vector<std::string>{"lapack_zggev", "eigen_standard", "lapack_standard"}));
+    EXPECT_EQ(std::get<std::string>(*d.parameters[0].default_value), "auto");
+    EXPECT_EQ(
+        d.parameters[0].choices,
+        (std::vector<std::string>{"auto", "lapack_zggev", "eigen_standard", "lapack_standard"}));
     ParameterSet parameters;
     parameters.set("method", std::string("eigen_standard"));
     std::unique_ptr<Plugin> plugin(e.entry.create(parameters));

@@ -17,9 +17,9 @@ using astromic::test::RandomMatrices;
 using astromic::test::set_distance;
 using astromic::test::to_vector;
 
-constexpr GeneralizedMethod kMethods[] = {GeneralizedMethod::lapack_zggev,
-                                          GeneralizedMethod::eigen_standard,
-                                          GeneralizedMethod::lapack_standard};
+constexpr GeneralizedMethod kMethods[] = {
+    GeneralizedMethod::lapack_zggev, GeneralizedMethod::eigen_standard,
+    GeneralizedMethod::lapack_standard, GeneralizedMethod::automatic};
 
 class EigenAllMethods : public ::testing::TestWithParam<GeneralizedMethod> {};
 INSTANTIATE_TEST_SUITE_P(Methods, EigenAllMethods, ::testing::ValuesIn(kMethods),
@@ -74,6 +74,9 @@ TEST(ComplexEigen, ZggevAndEigenStandardAgreeOnRandomProblems) {
     const auto qz = solve_generalized(k, b, GeneralizedMethod::lapack_zggev);
     const auto standard = solve_generalized(k, b, GeneralizedMethod::eigen_standard);
     const auto lapack_standard = solve_generalized(k, b, GeneralizedMethod::lapack_standard);
+    const auto automatic = solve_generalized(k, b, GeneralizedMethod::automatic);
+    EXPECT_LT(set_distance(to_vector(automatic.eigenvalues), to_vector(qz.eigenvalues)), 1e-10)
+        << "n = " << n;
     EXPECT_LT(set_distance(to_vector(qz.eigenvalues), to_vector(standard.eigenvalues)), 1e-10)
         << "n = " << n;
     EXPECT_LT(set_distance(to_vector(lapack_standard.eigenvalues), to_vector(standard.eigenvalues)),

@@ -2,6 +2,7 @@
 // rotor speed at which the least stable mode crosses mu_bar = 0 (or, with
 // sweep = "axial_mach", for each speed the Mach number), found by a scan
 // that brackets the first crossing and TOMS 748 inside the bracket.
+#include <algorithm>
 #include <atomic>
 #include <boost/math/tools/toms748_solve.hpp>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <numbers>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #include "analyses/analysis.hpp"
 #include "analyses/cascade_modes.hpp"
@@ -98,6 +100,49 @@ struct BoundaryPoint {
   std::string jump;  ///< non-empty when mu_bar is discontinuous at the crossing
 };
 
+// Speeds (or axial Mach numbers) in (lo, hi) at which a strip's chordwise
+// Mach number passes 1: there the aerodynamics switch between the subsonic
+// and the supersonic theory and mu_bar may jump. Found by a scan and
+// bisection on the strip flow alone (no aerodynamics evaluated).
+std::vector<double> theory_switches(const model::Study& study, bool over_speed, double fixed,
+                                    double lo, double hi) {
+  if (!study.aero) return {};
+  OperatingPoint op = study.operating_point.value_or(OperatingPoint{});
+  auto at = [&](double x) {
+    OperatingPoint o = op;
+    o.rotor_speed_rad_s = over_speed ? x : fixed;
+    o.axial_mach = over_speed ? fixed : x;
+    return o;
+  };
+  const BladeMatrices blade = study.structure->assemble(at(0.5 * (lo + hi)), BladeModification{});
+  std::vector<double> out;
+  constexpr int kScan = 64;
+  for (const StripStation& strip : blade.strips) {
+    auto excess = [&](double x) { return model::strip_flow(strip, at(x)).chordwise_mach - 1.0; };
+    double x0 = lo, f0 = excess(lo);
+    for (int i = 1; i <= kScan; ++i) {
+      const double x1 = lo + (hi - lo) * i / kScan, f1 = excess(x1);
+      if ((f0 < 0.0) != (f1 < 0.0)) {
+        double a = x0, b = x1, fa = f0;
+        for (int it = 0; it < 60 && b - a > 1e-12 * std::abs(b); ++it) {
+          const double m = 0.5 * (a + b), fm = excess(m);
+          if ((fm < 0.0) == (fa < 0.0)) {
+            a = m;
+            fa = fm;
+          } else {
+            b = m;
+          }
+        }
+        out.push_back(0.5 * (a + b));
+      }
+      x0 = x1;
+      f0 = f1;
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 BoundaryPoint find_crossing(const model::Study& study, bool over_speed, double fixed, double lo,
                             double hi, int scan_points, double rel_tol,
                             const CascadeModesSettings& settings) {
@@ -111,28 +156,62 @@ BoundaryPoint find_crossing(const model::Study& study, bool over_speed, double f
     seen[x] = e;
     return e;
   };
-  std::vector<double> xs(scan_points);
-  for (int i = 0; i < scan_points; ++i) xs[i] = lo + (hi - lo) * i / (scan_points - 1);
-  Evaluation previous = f(xs[0]);
+  // Scan points; `deferred` marks the lower point of a tight pair around a
+  // switch of theory, evaluated only when the point just above the switch is
+  // unstable (a jump of mu_bar across zero there is then found in two
+  // evaluations instead of a bisection).
+  struct ScanPoint {
+    double x;
+    bool deferred;
+  };
+  std::vector<ScanPoint> xs;
+  for (int i = 0; i < scan_points; ++i)
+    xs.push_back({lo + (hi - lo) * i / (scan_points - 1), false});
+  for (double x : theory_switches(study, over_speed, fixed, lo, hi)) {
+    const double half_width = 0.25 * rel_tol * std::abs(x);
+    if (x - half_width > lo && x + half_width < hi) {
+      xs.push_back({x - half_width, true});
+      xs.push_back({x + half_width, false});
+    }
+  }
+  std::sort(xs.begin(), xs.end(), [](const ScanPoint& a, const ScanPoint& b) { return a.x < b.x; });
+  double x_prev = xs[0].x;
+  Evaluation previous = f(x_prev);
   if (previous.mu_bar > 0) {
     point.note = "unstable already at the lower end of the search range";
     return point;
   }
-  for (int i = 1; i < scan_points; ++i) {
-    const Evaluation current = f(xs[i]);
+  for (std::size_t i = 1; i < xs.size(); ++i) {
+    if (xs[i].deferred && i + 1 < xs.size()) continue;
+    const Evaluation current = f(xs[i].x);
     if (current.mu_bar > 0) {
-      std::uintmax_t max_iter = 60;
-      auto tolerance = [&](double a, double b) { return std::abs(b - a) <= rel_tol * std::abs(b); };
-      const auto [a, b] =
-          boost::math::tools::toms748_solve([&](double x) { return f(x).mu_bar; }, xs[i - 1], xs[i],
-                                            previous.mu_bar, current.mu_bar, tolerance, max_iter);
-      if (max_iter >= 60) {
-        throw ConvergenceError("flutter boundary: root finder did not converge at " +
-                               std::to_string(fixed));
+      double a0 = x_prev, b0 = xs[i].x, fa = previous.mu_bar, fb = current.mu_bar;
+      if (xs[i - 1].deferred && xs[i - 1].x > x_prev) {
+        const Evaluation lower = f(xs[i - 1].x);
+        if (lower.mu_bar > 0) {
+          b0 = xs[i - 1].x;
+          fb = lower.mu_bar;
+        } else {
+          a0 = xs[i - 1].x;
+          fa = lower.mu_bar;
+        }
       }
-      const double x = 0.5 * (a + b);
-      const Evaluation at = f(x);
+      auto tolerance = [&](double a, double b) { return std::abs(b - a) <= rel_tol * std::abs(b); };
+      double a = a0, b = b0;
+      if (!tolerance(a0, b0)) {
+        std::uintmax_t max_iter = 60;
+        std::tie(a, b) = boost::math::tools::toms748_solve([&](double x) { return f(x).mu_bar; },
+                                                           a0, b0, fa, fb, tolerance, max_iter);
+        if (max_iter >= 60) {
+          throw ConvergenceError("flutter boundary: root finder did not converge at " +
+                                 std::to_string(fixed));
+        }
+      }
       point.jump = describe_jump(seen, a, b);
+      // A jump has no root to check: report the first unstable point; a
+      // smooth crossing is evaluated at the bracket's midpoint.
+      const double x = point.jump.empty() ? 0.5 * (a + b) : b;
+      const Evaluation at = point.jump.empty() ? f(x) : seen.at(b);
       point.found = true;
       point.critical = at.critical;
       point.rotor_speed_rad_s = over_speed ? x : fixed;
@@ -140,6 +219,7 @@ BoundaryPoint find_crossing(const model::Study& study, bool over_speed, double f
       return point;
     }
     previous = current;
+    x_prev = xs[i].x;
   }
   point.note = "stable over the whole search range";
   return point;

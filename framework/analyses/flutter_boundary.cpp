@@ -200,8 +200,15 @@ BoundaryPoint find_crossing(const model::Study& study, bool over_speed, double f
       double a = a0, b = b0;
       if (!tolerance(a0, b0)) {
         std::uintmax_t max_iter = 60;
-        std::tie(a, b) = boost::math::tools::toms748_solve([&](double x) { return f(x).mu_bar; },
-                                                           a0, b0, fa, fb, tolerance, max_iter);
+        // |mu_bar| below 1e-7 is beneath what the aerodynamic tolerance
+        // resolves: treat it as the root (TOMS 748 stops on an exact zero
+        // instead of polishing mu_bar to rounding level).
+        std::tie(a, b) = boost::math::tools::toms748_solve(
+            [&](double x) {
+              const double mu = f(x).mu_bar;
+              return std::abs(mu) < 1e-7 ? 0.0 : mu;
+            },
+            a0, b0, fa, fb, tolerance, max_iter);
         if (max_iter >= 60) {
           throw ConvergenceError("flutter boundary: root finder did not converge at " +
                                  std::to_string(fixed));
@@ -211,7 +218,10 @@ BoundaryPoint find_crossing(const model::Study& study, bool over_speed, double f
       // A jump has no root to check: report the first unstable point; a
       // smooth crossing is evaluated at the bracket's midpoint.
       const double x = point.jump.empty() ? 0.5 * (a + b) : b;
-      const Evaluation at = point.jump.empty() ? f(x) : seen.at(b);
+      const auto known = seen.find(x);
+      const Evaluation at = !point.jump.empty()   ? seen.at(b)
+                            : known != seen.end() ? known->second
+                                                  : f(x);
       point.found = true;
       point.critical = at.critical;
       point.rotor_speed_rad_s = over_speed ? x : fixed;

@@ -1073,7 +1073,7 @@ AeroCoefficients SupersonicCascade::evaluate(const AeroCase& c) const {
     double panel;
     int contour;
   };
-  static constexpr Rung kLadder[] = {{6, 0.7, 8}, {8, 0.7, 10}, {10, 0.5, 14}, {12, 0.35, 18}};
+  static constexpr Rung kLadder[] = {{6, 0.7, 8}, {7, 0.7, 9}, {9, 0.5, 12}, {11, 0.35, 16}};
   const double tol = options_.tolerance;
   auto at = [&](const Rung& rung) {
     Resolution r;

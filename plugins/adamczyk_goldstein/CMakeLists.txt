@@ -9,6 +9,9 @@ set_target_properties(astromic_ag_core PROPERTIES POSITION_INDEPENDENT_CODE ON
                                                   CXX_VISIBILITY_PRESET hidden
                                                   VISIBILITY_INLINES_HIDDEN ON)
 target_compile_features(astromic_ag_core PUBLIC cxx_std_20)
+# Complex products and quotients of finite numbers without the C99 Annex G
+# inf/nan recovery (a library call per operation otherwise).
+target_compile_options(astromic_ag_core PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fcx-limited-range>)
 
 add_library(astromic_adamczyk_goldstein_static STATIC ag_plugin.cpp)
 target_link_libraries(astromic_adamczyk_goldstein_static PUBLIC astromic_ag_core)

@@ -9,6 +9,10 @@ add_library(astromic_smith_core STATIC smith_cascade.cpp)
 target_include_directories(astromic_smith_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(astromic_smith_core PUBLIC astromic::sdk Eigen3::Eigen)
 set_target_properties(astromic_smith_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# Complex products and quotients of finite numbers without the C99 Annex G
+# inf/nan recovery (a library call per operation otherwise); the theory never
+# forms infinite intermediates.
+target_compile_options(astromic_smith_core PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fcx-limited-range>)
 
 add_library(astromic_smith_subsonic_static STATIC smith_plugin.cpp)
 target_link_libraries(astromic_smith_subsonic_static PUBLIC astromic_smith_core)

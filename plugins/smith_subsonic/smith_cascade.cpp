@@ -15,6 +15,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <sstream>
 
@@ -30,11 +31,19 @@ constexpr int kLogTerms = SmithCascade::Grid::kLogTerms;
 // remainder then decays like s^-(kTailOrder + 1).
 constexpr int kTailOrder = SmithCascade::kTailOrder;
 
+// exp and log of finite complex arguments without the C library's special
+// value and rounding-mode handling (most of the cost of cexp/clog here).
+inline cd exp_finite(cd z) { return std::polar(std::exp(z.real()), z.imag()); }
+inline cd log_finite(cd z) {
+  return {0.5 * std::log(std::norm(z)), std::atan2(z.imag(), z.real())};
+}
+inline double abs_finite(cd z) { return std::sqrt(std::norm(z)); }
+
 cd expm1_complex(cd mu) {
-  if (std::abs(mu) < 1e-3) {
+  if (std::norm(mu) < 1e-6) {
     return mu * (1.0 + mu * (0.5 + mu * (1.0 / 6.0 + mu * (1.0 / 24.0 + mu / 120.0))));
   }
-  return std::exp(mu) - 1.0;
+  return exp_finite(mu) - 1.0;
 }
 
 std::string format_number(double value) {
@@ -179,7 +188,7 @@ void polylog_over_u(cd mu, cd u, cd one_minus_u, cd out[kTailOrder + 1]) {
   static const Table table;
   const double turns = std::nearbyint(mu.imag() / kTwoPi);
   const cd m = cd(mu.real(), mu.imag() - kTwoPi * turns);
-  const cd log_minus = std::log(-m);
+  const cd log_minus = log_finite(-m);
   const cd m2 = m * m;
   constexpr double kZeta2 = 1.6449340668482264365;
   constexpr double kZeta3 = 1.2020569031595942854;
@@ -194,7 +203,7 @@ void polylog_over_u(cd mu, cd u, cd one_minus_u, cd out[kTailOrder + 1]) {
   }
   const cd li2 = kZeta2 + m * (1.0 - log_minus) - 0.25 * m2 + sum2;
   const cd li3 = kZeta3 + kZeta2 * m + 0.5 * m2 * (1.5 - log_minus) - m2 * m / 12.0 + sum3;
-  out[1] = -std::log(one_minus_u) / u;
+  out[1] = -log_finite(one_minus_u) / u;
   out[2] = li2 / u;
   out[3] = li3 / u;
 }
@@ -398,7 +407,7 @@ inline cd exp_near(cd alpha, cd ref_alpha, cd ref_exp, bool has_ref, double delt
                 ref_exp.real() * pi + ref_exp.imag() * pr);
     }
   }
-  return std::exp(kI * alpha * delta);
+  return exp_finite(kI * alpha * delta);
 }
 
 // One family of modes on one side of the chord: s = sgn 2 pi (j' + c),
@@ -456,7 +465,7 @@ Family make_family(const CaseData& q, double delta, double sgn, double c, int si
   cd sum = 0.0;
   for (int pp = 0; pp <= kTailOrder; ++pp) sum += f.coef[pp] * li[pp];
   const cd prefactor =
-      std::exp(kI * (sgn * kTwoPi * c) * delta * inv_w + rho * q.shift * delta * inv_w);
+      exp_finite(kI * (sgn * kTwoPi * c) * delta * inv_w + rho * q.shift * delta * inv_w);
   f.closed = prefactor * sum;
   return f;
 }
@@ -475,7 +484,7 @@ KernelResult kernel_smooth(const CaseData& q, ModeTable& modes, double delta, do
       make_family(q, delta, -1.0, c_neg, downstream ? 1 : 0),
   };
   cd closed = fam[0].closed + fam[1].closed;
-  if (downstream) closed += q.wake_residue * std::exp(-kI * q.k * delta);
+  if (downstream) closed += q.wake_residue * std::polar(1.0, -q.k * delta);
 
   cd remainder = 0.0;
   double tail_bound = 0.0;
@@ -503,7 +512,7 @@ KernelResult kernel_smooth(const CaseData& q, ModeTable& modes, double delta, do
         if (ref_valid && n % kReanchor != 0) {
           ref_exp *= ratio;
         } else {
-          ref_exp = std::exp(kI * ref_alpha * delta);
+          ref_exp = exp_finite(kI * ref_alpha * delta);
           ref_valid = true;
         }
       } else {
@@ -544,7 +553,7 @@ KernelResult kernel_smooth(const CaseData& q, ModeTable& modes, double delta, do
     const double n_last = static_cast<double>(count);
     const cd tail = last * ratio / (1.0 - ratio + tail_power * ratio / n_last);
     remainder += tail;
-    tail_bound += std::abs(last) + std::abs(tail);
+    tail_bound += abs_finite(last) + abs_finite(tail);
   }
   const cd g = downstream ? kI * (closed + remainder) : -kI * (closed + remainder);
   const double log_delta = std::log(std::abs(delta));
@@ -582,43 +591,43 @@ class KernelInterpolant {
         tail_bound_ = std::max(tail_bound_, kr.tail_bound);
       }
       values = std::move(next);
-      // a_n = (2/m) sum'' f_i cos(pi n i / m), a_0 and a_m halved.
-      coef_.assign(static_cast<std::size_t>(m + 1), 0.0);
-      const int period = 2 * m;
-      std::vector<double> cos_table(static_cast<std::size_t>(period));
-      for (int r = 0; r < period; ++r) cos_table[r] = std::cos(kPi * r / m);
-      for (int n = 0; n <= m; ++n) {
-        cd acc = 0.5 * (values[0] + ((n % 2) ? -values[m] : values[m]));
-        int index = n;  // n i mod period
-        for (int i = 1; i < m; ++i) {
-          acc += values[i] * cos_table[index];
-          index += n;
-          if (index >= period) index -= period;
-        }
-        coef_[n] = acc * ((n == 0 || n == m) ? 1.0 : 2.0) / static_cast<double>(m);
+      samples_ = values;
+      // The convergence test needs only the four highest coefficients; the
+      // whole series (for Clenshaw) is made on demand.
+      degree_ = m;
+      // a_{m-r} = (2/m) sum'' f_i (-1)^i T_r(u_i), r = 0..3 (a_m halved).
+      cd top[4] = {0.0, 0.0, 0.0, 0.0};
+      for (int i = 0; i <= m; ++i) {
+        const double u = std::cos(kPi * i / m);
+        const double weight = ((i % 2) ? -1.0 : 1.0) * ((i == 0 || i == m) ? 0.5 : 1.0);
+        const double t[4] = {1.0, u, 2.0 * u * u - 1.0, (4.0 * u * u - 3.0) * u};
+        for (int r = 0; r < 4; ++r) top[r] += values[i] * (weight * t[r]);
       }
-      const double last = std::max({std::abs(coef_[m]), std::abs(coef_[m - 1]),
-                                    std::abs(coef_[m - 2]), std::abs(coef_[m - 3])});
+      double last = 0.0;
+      for (int r = 0; r < 4; ++r)
+        last = std::max(last, abs_finite(top[r]) * (r == 0 ? 1.0 : 2.0) / static_cast<double>(m));
       interp_error_ = 4.0 * last;
       if (last < eps || m >= 1024) break;
     }
   }
   cd operator()(double delta) const {
+    const std::vector<cd>& coef = series();
     const double u = to_u(sign_ * delta);
     cd b1 = 0.0, b2 = 0.0;  // Clenshaw
-    for (std::size_t n = coef_.size() - 1; n >= 1; --n) {
-      const cd b0 = coef_[n] + 2.0 * u * b1 - b2;
+    for (std::size_t n = coef.size() - 1; n >= 1; --n) {
+      const cd b0 = coef[n] + 2.0 * u * b1 - b2;
       b2 = b1;
       b1 = b0;
     }
-    return coef_[0] + u * b1 - b2;
+    return coef[0] + u * b1 - b2;
   }
   double error() const { return interp_error_ + tail_bound_; }
   // The same as operator() at `count` points, interleaved so that the
   // independent Clenshaw recurrences overlap (identical arithmetic).
   void evaluate_many(const double* delta, cd* out, std::size_t count) const {
     constexpr std::size_t kLanes = 4;
-    const std::size_t top = coef_.size() - 1;
+    const std::vector<cd>& coef = series();
+    const std::size_t top = coef.size() - 1;
     for (std::size_t start = 0; start < count; start += kLanes) {
       const std::size_t lanes = std::min(kLanes, count - start);
       double u[kLanes], b1r[kLanes], b1i[kLanes], b2r[kLanes], b2i[kLanes];
@@ -627,7 +636,7 @@ class KernelInterpolant {
         b1r[l] = b1i[l] = b2r[l] = b2i[l] = 0.0;
       }
       for (std::size_t n = top; n >= 1; --n) {
-        const double cr = coef_[n].real(), ci = coef_[n].imag();
+        const double cr = coef[n].real(), ci = coef[n].imag();
         for (std::size_t l = 0; l < kLanes; ++l) {
           const double two_u = 2.0 * u[l];
           const double b0r = cr + two_u * b1r[l] - b2r[l];
@@ -640,16 +649,39 @@ class KernelInterpolant {
       }
       for (std::size_t l = 0; l < lanes; ++l) {
         out[start + l] =
-            cd(coef_[0].real() + u[l] * b1r[l] - b2r[l], coef_[0].imag() + u[l] * b1i[l] - b2i[l]);
+            cd(coef[0].real() + u[l] * b1r[l] - b2r[l], coef[0].imag() + u[l] * b1i[l] - b2i[l]);
       }
     }
   }
 
+  /// Kernel values at the Lobatto points cos(pi i / degree), i = 0..degree.
+  const std::vector<cd>& samples() const { return samples_; }
+  int degree() const { return degree_; }
+  double lo() const { return lo_; }
+
  private:
+  // a_n = (2/m) sum'' f_i cos(pi n i / m), a_0 and a_m halved.
+  cd coefficient(int n) const {
+    const int m = degree_;
+    const std::vector<cd>& f = samples_;
+    cd acc = 0.5 * (f[0] + ((n % 2) ? -f[m] : f[m]));
+    for (int i = 1; i < m; ++i)
+      acc += f[i] * std::cos(kPi * static_cast<double>((static_cast<long>(n) * i) % (2 * m)) / m);
+    return acc * ((n == 0 || n == m) ? 1.0 : 2.0) / static_cast<double>(m);
+  }
+  const std::vector<cd>& series() const {
+    if (coef_.empty()) {
+      coef_.resize(static_cast<std::size_t>(degree_ + 1));
+      for (int n = 0; n <= degree_; ++n) coef_[n] = coefficient(n);
+    }
+    return coef_;
+  }
   double to_delta(double u) const { return lo_ + 0.5 * (2.0 - lo_) * (1.0 + u); }
   double to_u(double delta) const { return 2.0 * (delta - lo_) / (2.0 - lo_) - 1.0; }
   double sign_, lo_;
-  std::vector<cd> coef_;
+  mutable std::vector<cd> coef_;  // Chebyshev series, made by series() when first needed
+  std::vector<cd> samples_;
+  int degree_ = 0;
   double interp_error_ = 0.0, tail_bound_ = 0.0;
 };
 
@@ -664,6 +696,71 @@ double chebyshev_w(int n, double x) {
 }
 
 }  // namespace
+
+// For a grid and an interpolant degree m on [lo, 2] (and [-2, -lo]): the
+// barycentric weights that map the m + 1 Lobatto samples of each side to the
+// kernel at the grid's node differences x_i - t_j of that side. The grids and
+// the range lo are fixed, so these real matrices are made once; a solve then
+// needs one matrix product per side instead of a Clenshaw sum per entry.
+struct SmithCascade::InterpolationTables {
+  struct Side {
+    std::vector<std::size_t> entries;  ///< ij of the differences on this side
+    /// entries x (m + 1), row-major: each entry is a dot product with the samples
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> weights;
+  };
+  struct Table {
+    std::once_flag made;
+    Side side[2];  ///< downstream (x_i > t_j), upstream
+  };
+  static constexpr int kDegrees = 5;                ///< m = 16, 32, ..., 256
+  std::vector<std::array<Table, kDegrees>> tables;  ///< per grid of <= 32 points
+
+  static int slot(int m) {
+    for (int d = 0, mm = 16; d < kDegrees; ++d, mm *= 2)
+      if (mm == m) return d;
+    return -1;
+  }
+  Table* find(std::size_t grid_index, int m) {
+    const int d = slot(m);
+    if (d < 0 || grid_index >= tables.size()) return nullptr;
+    return &tables[grid_index][static_cast<std::size_t>(d)];
+  }
+  static void make(Table& table, const Grid& grid, int m, double lo) {
+    const int n = grid.n;
+    for (int sd = 0; sd < 2; ++sd) {
+      Side& side = table.side[sd];
+      for (int ij = 0; ij < n * n; ++ij) {
+        const double delta = grid.x[ij / n] - grid.t[ij % n];
+        if ((delta > 0.0) == (sd == 0)) side.entries.push_back(static_cast<std::size_t>(ij));
+      }
+      side.weights.resize(static_cast<Eigen::Index>(side.entries.size()), m + 1);
+      for (std::size_t e = 0; e < side.entries.size(); ++e) {
+        const int ij = static_cast<int>(side.entries[e]);
+        const double delta = std::abs(grid.x[ij / n] - grid.t[ij % n]);
+        const double u = 2.0 * (delta - lo) / (2.0 - lo) - 1.0;
+        double den = 0.0;
+        int exact = -1;
+        for (int i = 0; i <= m && exact < 0; ++i) {
+          const double du = u - std::cos(kPi * i / m);
+          if (du == 0.0) exact = i;
+        }
+        const auto row = static_cast<Eigen::Index>(e);
+        if (exact >= 0) {
+          side.weights.row(row).setZero();
+          side.weights(row, exact) = 1.0;
+          continue;
+        }
+        for (int i = 0; i <= m; ++i) {
+          const double wi = ((i % 2) ? -1.0 : 1.0) * ((i == 0 || i == m) ? 0.5 : 1.0);
+          const double f = wi / (u - std::cos(kPi * i / m));
+          side.weights(row, i) = f;
+          den += f;
+        }
+        side.weights.row(row) /= den;
+      }
+    }
+  }
+};
 
 SmithCascade::Grid SmithCascade::make_grid(int n) {
   Grid grid;
@@ -737,11 +834,26 @@ SmithCascade::Grid SmithCascade::make_grid(int n) {
 }
 
 SmithCascade::SmithCascade(SmithOptions options) : options_(options) {
-  for (int n : {8, 12, 16, 24, 32, 48, 64, 96, 128}) {
+  // Steps of four points up to 32: the difference of successive grids is the
+  // error estimate, and small steps stop closer to the grid that suffices.
+  for (int n : {8, 12, 16, 20, 24, 28, 32, 40, 48, 64, 96, 128}) {
     if (n > options_.max_points) break;
     grids_.push_back(make_grid(n));
   }
   if (grids_.size() < 2) throw DomainError("smith_subsonic: max_points must be at least 12");
+  tables_ = std::make_shared<InterpolationTables>();
+  std::size_t small = 0;
+  while (small < grids_.size() && grids_[small].n <= 32) ++small;
+  tables_->tables = std::vector<std::array<InterpolationTables::Table, 5>>(small);
+  // One interpolation range serves every grid up to 32 points.
+  covered_by_small_grids_ = 2.0;
+  for (const Grid& g : grids_) {
+    if (g.n > 32) break;
+    for (int i = 0; i < g.n; ++i) {
+      for (int j = 0; j < g.n; ++j)
+        covered_by_small_grids_ = std::min(covered_by_small_grids_, std::abs(g.x[i] - g.t[j]));
+    }
+  }
 }
 
 SmithCascade::TailExpansion SmithCascade::tail_expansion(const AeroCase& c, int rho) {
@@ -834,27 +946,73 @@ SmithCascade::Solution SmithCascade::solve(const AeroCase& c, const Grid& grid,
   Solution sol;
   const cd c_cauchy = q.beta / kTwoPi;
   const std::size_t nn = static_cast<std::size_t>(n * n);
-  // G_smooth at all x_i - t_j, downstream ones first, upstream ones from the end.
-  std::vector<double> deltas(nn);
-  std::vector<std::size_t> order(nn);
-  std::size_t down = 0, up = nn;
-  for (std::size_t ij = 0; ij < nn; ++ij) {
-    const double delta = grid.x[ij / n] - grid.t[ij % n];
-    const std::size_t slot = delta > 0.0 ? down++ : --up;
-    deltas[slot] = delta;
-    order[slot] = ij;
+  // G_smooth at all x_i - t_j: through the barycentric tables where the
+  // interpolants span the fixed range of the small grids, else by Clenshaw.
+  std::vector<double> re(nn), im(nn);
+  const std::size_t grid_index = static_cast<std::size_t>(&grid - grids_.data());
+  const int m = kernels.downstream.degree();
+  InterpolationTables::Table* table =
+      (kernels.upstream.degree() == m && kernels.downstream.lo() == 0.5 * covered_by_small_grids_)
+          ? tables_->find(grid_index, m)
+          : nullptr;
+  if (table) {
+    std::call_once(table->made,
+                   [&] { InterpolationTables::make(*table, grid, m, kernels.downstream.lo()); });
+    const KernelInterpolant* sides[2] = {&kernels.downstream, &kernels.upstream};
+    for (int sd = 0; sd < 2; ++sd) {
+      const InterpolationTables::Side& side = table->side[sd];
+      Eigen::VectorXd samples_re(m + 1), samples_im(m + 1);
+      const std::vector<cd>& values = sides[sd]->samples();
+      for (int i = 0; i <= m; ++i) {
+        samples_re[i] = values[static_cast<std::size_t>(i)].real();
+        samples_im[i] = values[static_cast<std::size_t>(i)].imag();
+      }
+      const Eigen::VectorXd at_re = side.weights * samples_re;
+      const Eigen::VectorXd at_im = side.weights * samples_im;
+      for (std::size_t e = 0; e < side.entries.size(); ++e) {
+        const std::size_t ij = side.entries[e];
+        const double wj = grid.w[ij % static_cast<std::size_t>(n)];
+        re[ij] = wj * at_re[static_cast<Eigen::Index>(e)];
+        im[ij] = wj * at_im[static_cast<Eigen::Index>(e)];
+      }
+    }
+  } else {
+    std::vector<double> deltas(nn);
+    std::vector<std::size_t> order(nn);
+    std::size_t down = 0, up = nn;
+    for (std::size_t ij = 0; ij < nn; ++ij) {
+      const double delta = grid.x[ij / n] - grid.t[ij % n];
+      const std::size_t slot = delta > 0.0 ? down++ : --up;
+      deltas[slot] = delta;
+      order[slot] = ij;
+    }
+    std::vector<cd> sorted(nn);
+    kernels.downstream.evaluate_many(deltas.data(), sorted.data(), down);
+    kernels.upstream.evaluate_many(deltas.data() + up, sorted.data() + up, nn - up);
+    for (std::size_t slot = 0; slot < nn; ++slot) {
+      const std::size_t ij = order[slot];
+      const double wj = grid.w[ij % static_cast<std::size_t>(n)];
+      re[ij] = wj * sorted[slot].real();
+      im[ij] = wj * sorted[slot].imag();
+    }
   }
-  std::vector<cd> sorted(nn), smooth_at(nn);
-  kernels.downstream.evaluate_many(deltas.data(), sorted.data(), down);
-  kernels.upstream.evaluate_many(deltas.data() + up, sorted.data() + up, nn - up);
-  for (std::size_t slot = 0; slot < nn; ++slot) smooth_at[order[slot]] = sorted[slot];
+  // Cauchy and log singular parts, integrated exactly.
+  for (std::size_t ij = 0; ij < nn; ++ij) {
+    re[ij] += c_cauchy.real() * grid.cauchy[ij];
+    im[ij] += c_cauchy.imag() * grid.cauchy[ij];
+  }
+  for (int p = 0; p < q.log_terms; ++p) {
+    const double lr = q.log_coef[p].real(), li = q.log_coef[p].imag();
+    const double* xl = grid.xlog[p].data();
+    for (std::size_t ij = 0; ij < nn; ++ij) {
+      re[ij] += lr * xl[ij];
+      im[ij] += li * xl[ij];
+    }
+  }
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
       const std::size_t ij = static_cast<std::size_t>(i * n + j);
-      const cd smooth = smooth_at[ij];
-      cd entry = c_cauchy * grid.cauchy[ij] + grid.w[j] * smooth;
-      for (int p = 0; p < q.log_terms; ++p) entry += q.log_coef[p] * grid.xlog[p][ij];
-      matrix(i, j) = entry;
+      matrix(i, j) = cd(re[ij], im[ij]);
     }
   }
   Eigen::MatrixXcd rhs(n, 2);
@@ -888,7 +1046,6 @@ AeroCoefficients SmithCascade::evaluate_unflagged(const AeroCase& c, std::vector
                                                   std::vector<cd>* g_a,
                                                   const Grid** used_grid) const {
   AeroCoefficients out;
-  bool have_previous = false;
   Solution previous;
   // The interpolants cover the smallest |x_i - t_j| of the grids used so far;
   // they are rebuilt (rarely) when a finer grid needs a smaller one.
@@ -901,20 +1058,13 @@ AeroCoefficients SmithCascade::evaluate_unflagged(const AeroCase& c, std::vector
       for (int j = 0; j < grid.n; ++j) lo = std::min(lo, std::abs(grid.x[i] - grid.t[j]));
     }
     if (!kernels || lo < covered) {
-      if (grid.n < 32) {
-        // Cover all grids up to 32 points at once.
-        for (const Grid& g2 : grids_) {
-          if (g2.n > 32) break;
-          for (int i = 0; i < g2.n; ++i) {
-            for (int j = 0; j < g2.n; ++j) lo = std::min(lo, std::abs(g2.x[i] - g2.t[j]));
-          }
-        }
-      }
+      if (grid.n <= 32) lo = covered_by_small_grids_;
       covered = lo;
       kernels.emplace(c, 0.5 * lo, eps, options_.max_modes);
     }
     Solution sol = solve(c, grid, *kernels);
-    if (have_previous) {
+    const bool first = &grid == &grids_.front();
+    if (!first) {
       const double diff =
           std::max({std::abs(sol.l_hh - previous.l_hh), std::abs(sol.l_ha - previous.l_ha),
                     std::abs(sol.l_ah - previous.l_ah), std::abs(sol.l_aa - previous.l_aa)});
@@ -924,12 +1074,17 @@ AeroCoefficients SmithCascade::evaluate_unflagged(const AeroCase& c, std::vector
       // their effect on the coefficients (empirically below 0.1 tol * scale,
       // see the convergence test) is covered by the kernel_share added here.
       const double kernel_share = 0.25 * options_.tolerance * scale;
-      if (diff + kernel_share <= options_.tolerance * scale) {
+      // The difference to the previous grid bounds the previous grid's error
+      // and overstates this one's. (Extrapolating the ratio of successive
+      // differences is not safe here: near M = 1 the error has a fast and a
+      // slow component, and the ratio can drop 100x before it settles.)
+      const double estimate = diff;
+      if (estimate + kernel_share <= options_.tolerance * scale) {
         out.l_hh = sol.l_hh;
         out.l_ha = sol.l_ha;
         out.l_ah = sol.l_ah;
         out.l_aa = sol.l_aa;
-        out.error_estimate = diff + kernel_share;
+        out.error_estimate = estimate + kernel_share;
         if (g_h) *g_h = sol.g_h;
         if (g_a) *g_a = sol.g_a;
         if (used_grid) *used_grid = &grid;
@@ -937,7 +1092,6 @@ AeroCoefficients SmithCascade::evaluate_unflagged(const AeroCase& c, std::vector
       }
     }
     previous = std::move(sol);
-    have_previous = true;
   }
   throw ConvergenceError("smith_subsonic: tolerance " + format_number(options_.tolerance) +
                          " not reached with " + std::to_string(grids_.back().n) +

@@ -6,6 +6,7 @@
 
 #include <astromic/aero_model.hpp>
 #include <complex>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -85,6 +86,7 @@ class SmithCascade {
  private:
   struct Solution;
   struct Kernels;
+  struct InterpolationTables;
   Solution solve(const AeroCase& c, const Grid& grid, const Kernels& kernels) const;
   AeroCoefficients evaluate_unflagged(const AeroCase& c, std::vector<std::complex<double>>* g_h,
                                       std::vector<std::complex<double>>* g_a,
@@ -92,6 +94,8 @@ class SmithCascade {
 
   SmithOptions options_;
   std::vector<Grid> grids_;
+  double covered_by_small_grids_ = 2.0;  ///< min |x_i - t_j| over the grids of <= 32 points
+  std::shared_ptr<InterpolationTables> tables_;
 };
 
 }  // namespace astromic::smith

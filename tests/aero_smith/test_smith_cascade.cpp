@@ -163,7 +163,9 @@ TEST(SmithDomain, ChecksNameTheParameter) {
 }
 
 // Halving the tolerance changes the result by less than the error estimate
-// reported at the looser tolerance, over a coarse grid of the domain. Known
+// reported at the looser tolerance, over a coarse grid of the domain; and the
+// estimate bounds the true error, taken from a far tighter solution (1e-9),
+// which checks the geometric extrapolation that lets a grid stop early. Known
 // limit (docs/theory/smith-subsonic.md): M = 0.95 with s/c = 0.3 at 70 deg
 // stagger puts the neighbour's Prandtl-Glauert image 0.06 semichords from
 // the chord and does not reach 1e-6 within 128 points, so the grid stops at
@@ -173,7 +175,9 @@ TEST(SmithConvergence, ErrorEstimateBoundsTheChange) {
   loose_options.tolerance = 1e-6;
   tight_options.tolerance = 5e-7;
   loose_options.max_points = tight_options.max_points = 128;
-  const SmithCascade loose(loose_options), tight(tight_options);
+  SmithOptions reference_options = loose_options;
+  reference_options.tolerance = 1e-9;
+  const SmithCascade loose(loose_options), tight(tight_options), reference(reference_options);
   int cases = 0;
   for (double mach : {0.0, 0.6, 0.9}) {
     for (double gap : {0.5, 1.0, 2.5}) {
@@ -189,6 +193,11 @@ TEST(SmithConvergence, ErrorEstimateBoundsTheChange) {
                 << " sigma=" << sigma;
             EXPECT_LE(a.error_estimate,
                       1e-6 * smith_test::max_abs(smith_test::from(a)) * 1.0000001);
+            const auto r = reference.evaluate(c);
+            const double error = smith_test::max_diff(smith_test::from(a), smith_test::from(r));
+            EXPECT_LE(error, a.error_estimate + r.error_estimate)
+                << "true error, M=" << mach << " s/c=" << gap << " stagger=" << stagger
+                << " k=" << k << " sigma=" << sigma;
             ++cases;
           }
         }

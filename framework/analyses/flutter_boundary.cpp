@@ -156,45 +156,44 @@ BoundaryPoint find_crossing(const model::Study& study, bool over_speed, double f
     seen[x] = e;
     return e;
   };
-  // Scan points; `deferred` marks the lower point of a tight pair around a
-  // switch of theory, evaluated only when the point just above the switch is
-  // unstable (a jump of mu_bar across zero there is then found in two
-  // evaluations instead of a bisection).
-  struct ScanPoint {
-    double x;
-    bool deferred;
-  };
-  std::vector<ScanPoint> xs;
-  for (int i = 0; i < scan_points; ++i)
-    xs.push_back({lo + (hi - lo) * i / (scan_points - 1), false});
-  for (double x : theory_switches(study, over_speed, fixed, lo, hi)) {
-    const double half_width = 0.25 * rel_tol * std::abs(x);
-    if (x - half_width > lo && x + half_width < hi) {
-      xs.push_back({x - half_width, true});
-      xs.push_back({x + half_width, false});
-    }
-  }
-  std::sort(xs.begin(), xs.end(), [](const ScanPoint& a, const ScanPoint& b) { return a.x < b.x; });
-  double x_prev = xs[0].x;
-  Evaluation previous = f(x_prev);
+  // A regular scan brackets the first crossing. Switches of theory inside
+  // that bracket are then probed with a tight pair of points around each
+  // (upper point first): a jump of mu_bar across zero there is found in two
+  // evaluations instead of a bisection. Like any scan, this may miss an
+  // unstable pocket narrower than the scan step.
+  std::vector<double> xs;
+  for (int i = 0; i < scan_points; ++i) xs.push_back(lo + (hi - lo) * i / (scan_points - 1));
+  const std::vector<double> switches = theory_switches(study, over_speed, fixed, lo, hi);
+  Evaluation previous = f(xs[0]);
   if (previous.mu_bar > 0) {
     point.note = "unstable already at the lower end of the search range";
     return point;
   }
   for (std::size_t i = 1; i < xs.size(); ++i) {
-    if (xs[i].deferred && i + 1 < xs.size()) continue;
-    const Evaluation current = f(xs[i].x);
+    const Evaluation current = f(xs[i]);
     if (current.mu_bar > 0) {
-      double a0 = x_prev, b0 = xs[i].x, fa = previous.mu_bar, fb = current.mu_bar;
-      if (xs[i - 1].deferred && xs[i - 1].x > x_prev) {
-        const Evaluation lower = f(xs[i - 1].x);
-        if (lower.mu_bar > 0) {
-          b0 = xs[i - 1].x;
-          fb = lower.mu_bar;
-        } else {
-          a0 = xs[i - 1].x;
-          fa = lower.mu_bar;
+      double a0 = xs[i - 1], b0 = xs[i], fa = previous.mu_bar, fb = current.mu_bar;
+      for (double x_switch : switches) {
+        const double half_width = 0.25 * rel_tol * std::abs(x_switch);
+        const double below = x_switch - half_width, above = x_switch + half_width;
+        if (!(below > a0 && above < b0)) continue;
+        const double f_above = f(above).mu_bar;
+        if (f_above <= 0) {
+          a0 = above;
+          fa = f_above;
+          continue;
         }
+        const double f_below = f(below).mu_bar;
+        if (f_below > 0) {
+          b0 = below;
+          fb = f_below;
+        } else {
+          a0 = below;
+          fa = f_below;
+          b0 = above;
+          fb = f_above;
+        }
+        break;
       }
       auto tolerance = [&](double a, double b) { return std::abs(b - a) <= rel_tol * std::abs(b); };
       double a = a0, b = b0;
@@ -216,12 +215,16 @@ BoundaryPoint find_crossing(const model::Study& study, bool over_speed, double f
       }
       point.jump = describe_jump(seen, a, b);
       // A jump has no root to check: report the first unstable point; a
-      // smooth crossing is evaluated at the bracket's midpoint.
-      const double x = point.jump.empty() ? 0.5 * (a + b) : b;
-      const auto known = seen.find(x);
-      const Evaluation at = !point.jump.empty()   ? seen.at(b)
-                            : known != seen.end() ? known->second
-                                                  : f(x);
+      // smooth crossing is reported at the end of the final bracket (within
+      // the tolerance of the root) with the smaller |mu_bar|.
+      auto at_point = [&](double x) {  // TOMS 748 returns evaluated ends
+        const auto known = seen.find(x);
+        return known != seen.end() ? known->second : f(x);
+      };
+      const Evaluation end_a = at_point(a), end_b = at_point(b);
+      const bool a_closer = std::abs(end_a.mu_bar) <= std::abs(end_b.mu_bar);
+      const double x = point.jump.empty() && a_closer ? a : b;
+      const Evaluation& at = x == a ? end_a : end_b;
       point.found = true;
       point.critical = at.critical;
       point.rotor_speed_rad_s = over_speed ? x : fixed;
@@ -229,7 +232,6 @@ BoundaryPoint find_crossing(const model::Study& study, bool over_speed, double f
       return point;
     }
     previous = current;
-    x_prev = xs[i].x;
   }
   point.note = "stable over the whole search range";
   return point;

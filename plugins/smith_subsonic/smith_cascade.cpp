@@ -848,11 +848,12 @@ SmithCascade::SmithCascade(SmithOptions options) : options_(options) {
   // One interpolation range serves every grid up to 32 points.
   covered_by_small_grids_ = 2.0;
   for (const Grid& g : grids_) {
-    if (g.n > 32) break;
+    double closest = 2.0;
     for (int i = 0; i < g.n; ++i) {
-      for (int j = 0; j < g.n; ++j)
-        covered_by_small_grids_ = std::min(covered_by_small_grids_, std::abs(g.x[i] - g.t[j]));
+      for (int j = 0; j < g.n; ++j) closest = std::min(closest, std::abs(g.x[i] - g.t[j]));
     }
+    closest_node_difference_.push_back(closest);
+    if (g.n <= 32) covered_by_small_grids_ = std::min(covered_by_small_grids_, closest);
   }
 }
 
@@ -1053,10 +1054,7 @@ AeroCoefficients SmithCascade::evaluate_unflagged(const AeroCase& c, std::vector
   std::optional<Kernels> kernels;
   double covered = 2.0;
   for (const Grid& grid : grids_) {
-    double lo = 2.0;
-    for (int i = 0; i < grid.n; ++i) {
-      for (int j = 0; j < grid.n; ++j) lo = std::min(lo, std::abs(grid.x[i] - grid.t[j]));
-    }
+    double lo = closest_node_difference_[static_cast<std::size_t>(&grid - grids_.data())];
     if (!kernels || lo < covered) {
       if (grid.n <= 32) lo = covered_by_small_grids_;
       covered = lo;

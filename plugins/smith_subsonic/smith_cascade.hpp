@@ -94,7 +94,8 @@ class SmithCascade {
 
   SmithOptions options_;
   std::vector<Grid> grids_;
-  double covered_by_small_grids_ = 2.0;  ///< min |x_i - t_j| over the grids of <= 32 points
+  std::vector<double> closest_node_difference_;  ///< per grid: min |x_i - t_j|
+  double covered_by_small_grids_ = 2.0;          ///< that min over the grids of <= 32 points
   std::shared_ptr<InterpolationTables> tables_;
 };
 

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <complex>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -440,12 +441,6 @@ Complex root_s(const CascadeGeometry& g, Complex s) {
   return std::sqrt(a + Complex(0.0, g.lambda)) * std::sqrt(a - Complex(0.0, g.lambda));
 }
 
-struct ContourNode {
-  Complex s;       // point on the contour
-  Complex weight;  // quadrature weight including ds / (2 pi i) and the kernel
-  int kind;        // 0 vertical segment, 1 upper ray, 2 lower ray, 3 other
-};
-
 // Geometric grading toward both ends of [a, b] (near-singular corners).
 void graded_panels(double a, double b, int levels, bool grade_a, bool grade_b,
                    std::vector<std::pair<double, double>>& out) {
@@ -461,12 +456,6 @@ void graded_panels(double a, double b, int levels, bool grade_a, bool grade_b,
   for (std::size_t i = 0; i + 1 < cuts.size(); ++i)
     out.push_back({a + (b - a) * cuts[i], a + (b - a) * cuts[i + 1]});
 }
-
-struct FarImages {
-  int first_far = 1;  // Q0 + 1
-  double eps = 0.0;   // Re s of the vertical segment
-  std::vector<ContourNode> nodes;
-};
 
 // Q0 + 1: the first upstream image left to the contour, the smallest with
 // (Q0 + 1)(e - beta d) >= 2 + far_decay (its Mach lines strike upstream of the LE).
@@ -485,48 +474,58 @@ int far_kernel_points(const CascadeGeometry& g, const Resolution& res) {
   return std::clamp(static_cast<int>(std::ceil(2.0 * w_max + 36.0 / std::log(bernstein))), 12, 96);
 }
 
-FarImages far_image_contour(const CascadeGeometry& g, const Resolution& res) {
-  FarImages out;
-  const double dm = g.delta_minus;
-  out.first_far = first_far_image(g, res);
-  const double rate = out.first_far * dm - 2.0;  // slowest decay along the rays
+// Cascade poles z = 1 near the band, for the phase g.sigma: they solve
+// beta d S = s e - i sigma_m, sigma_m = sigma + 2 pi m; squared,
+// A s^2 + B s + C = 0. Those inside the band either sit on the axis (cut-on;
+// the radiation condition puts them left of the contour) or at Re s > 0
+// (cut-off; right of it).
+std::vector<Complex> cascade_poles(const CascadeGeometry& g) {
   const double root = std::sqrt(g.e * g.e - g.beta * g.beta * g.d * g.d);
   const double omega_star = g.lambda * g.e / root;
-  // Cascade poles z = 1 solve beta d S = s e - i sigma_m, sigma_m = sigma + 2 pi m;
-  // squared, A s^2 + B s + C = 0. Those inside the band either sit on the
-  // axis (cut-on; the radiation condition puts them left of the contour) or
-  // at Re s > 0 (cut-off; right of it). The vertical segment runs halfway
-  // between the axis and the nearest right pole (at most eps_max / 2, where
-  // |z| = 1 at the band's centre).
   const double eps_max = g.lambda * g.beta * g.d / root;
   const double lo_band = -g.nu - omega_star, hi_band = -g.nu + omega_star;
   const Complex minus_i_sigma(0.0, -g.sigma);
   std::vector<Complex> poles;
-  {
-    const double bd2 = g.beta * g.beta * g.d * g.d;
-    const double a = bd2 - g.e * g.e;
-    const double lo_w = lo_band - 2.0 * eps_max, hi_w = hi_band + 2.0 * eps_max;
-    // Im s of a root lies between 0 and 2 (nu bd2 + e sigma_m) / |a|, so only
-    // sigma_m up to about |a| (|lo_w| + |hi_w|) / e matter.
-    const double span = (std::abs(a) * (std::abs(lo_w) + std::abs(hi_w)) + g.nu * bd2) / g.e;
-    const int m_hi = static_cast<int>(std::ceil((span + std::abs(g.sigma)) / (2.0 * kPi))) + 3;
-    const int m_lo = -m_hi;
-    for (int m = m_lo; m <= m_hi; ++m) {
-      const double sm = g.sigma + 2.0 * kPi * m;
-      const Complex b(0.0, 2.0 * (g.nu * bd2 + g.e * sm));
-      const double c = sm * sm - g.d * g.d * g.k * g.k * g.mach * g.mach;
-      const Complex disc = std::sqrt(b * b - 4.0 * a * c);
-      for (double sign : {-1.0, 1.0}) {
-        const Complex root_m = (-b + sign * disc) / (2.0 * a);
-        if (root_m.imag() < lo_w || root_m.imag() > hi_w) continue;
-        const Complex log_z = minus_i_sigma + root_m * g.e - g.beta * g.d * root_s(g, root_m);
-        if (std::abs(std::exp(log_z) - 1.0) > 1e-6) continue;  // root of the other branch
-        poles.push_back(root_m);
-      }
+  const double bd2 = g.beta * g.beta * g.d * g.d;
+  const double a = bd2 - g.e * g.e;
+  const double lo_w = lo_band - 2.0 * eps_max, hi_w = hi_band + 2.0 * eps_max;
+  // Im s of a root lies between 0 and 2 (nu bd2 + e sigma_m) / |a|, so only
+  // sigma_m up to about |a| (|lo_w| + |hi_w|) / e matter.
+  const double span = (std::abs(a) * (std::abs(lo_w) + std::abs(hi_w)) + g.nu * bd2) / g.e;
+  const int m_hi = static_cast<int>(std::ceil((span + std::abs(g.sigma)) / (2.0 * kPi))) + 3;
+  for (int m = -m_hi; m <= m_hi; ++m) {
+    const double sm = g.sigma + 2.0 * kPi * m;
+    const Complex b(0.0, 2.0 * (g.nu * bd2 + g.e * sm));
+    const double c = sm * sm - g.d * g.d * g.k * g.k * g.mach * g.mach;
+    const Complex disc = std::sqrt(b * b - 4.0 * a * c);
+    for (double sign : {-1.0, 1.0}) {
+      const Complex root_m = (-b + sign * disc) / (2.0 * a);
+      if (root_m.imag() < lo_w || root_m.imag() > hi_w) continue;
+      const Complex log_z = minus_i_sigma + root_m * g.e - g.beta * g.d * root_s(g, root_m);
+      if (std::abs(std::exp(log_z) - 1.0) > 1e-6) continue;  // root of the other branch
+      poles.push_back(root_m);
     }
   }
+  return poles;
+}
+
+// Where the contour runs: the vertical segment's Re s and the two corner
+// crossings (centre and direction of travel).
+struct ContourShape {
+  double eps = 0.0;
+  Complex c_lo, d_lo, c_hi, d_hi;
+  bool operator==(const ContourShape&) const = default;
+};
+
+ContourShape contour_shape(const CascadeGeometry& g, const std::vector<Complex>& poles) {
+  const double root = std::sqrt(g.e * g.e - g.beta * g.beta * g.d * g.d);
+  const double omega_star = g.lambda * g.e / root;
+  const double eps_max = g.lambda * g.beta * g.d / root;
+  const double lo_band = -g.nu - omega_star, hi_band = -g.nu + omega_star;
+  ContourShape shape;
   // Right-type poles (Re s > 0) inside the central region must stay right of
-  // the vertical segment: it runs halfway between them and the axis.
+  // the vertical segment: it runs halfway between them and the axis (at most
+  // eps_max / 2, where |z| = 1 at the band's centre).
   double eps = 0.5 * eps_max;
   for (int pass = 0; pass < 4; ++pass)
     for (Complex pl : poles) {
@@ -534,14 +533,70 @@ FarImages far_image_contour(const CascadeGeometry& g, const Resolution& res) {
       if (x > 1e-9 && x < y - lo_band + 1e-12 && x < hi_band - y + 1e-12)
         eps = std::min(eps, 0.5 * x);
     }
-  out.eps = eps;
-  auto kernel = [&](Complex s) {
-    const Complex S = root_s(g, s);
-    const Complex log_z = minus_i_sigma + s * g.e - g.beta * g.d * S;
-    const Complex z = exp_finite(log_z);
-    return g.beta * S / (s + Complex(0.0, g.k)) * exp_finite(double(out.first_far) * log_z) /
-           (1.0 - z);
+  shape.eps = eps;
+  // Corner crossings. Near a resonance two poles approach each corner
+  // s* = i omega_+-; the contour must pass between them, the right-type one
+  // (Re s > 0, or on the axis outside the band) to its right. It crosses at
+  // their midpoint, perpendicular to the line joining them; with no such
+  // pair close by, at s* at 45 degrees.
+  auto crossing = [&](double w0, bool upper, Complex& centre, Complex& dir) {
+    centre = Complex(0.0, w0);
+    dir = upper ? Complex(-1.0, 1.0) / std::sqrt(2.0) : Complex(1.0, 1.0) / std::sqrt(2.0);
+    const Complex* right = nullptr;
+    const Complex* left = nullptr;
+    double dr = 1e300, dl = 1e300;
+    for (const Complex& pl : poles) {
+      const double dist = std::abs(pl - centre);
+      if (dist > 2.0 * eps) continue;
+      const bool outside = upper ? pl.imag() > w0 : pl.imag() < w0;
+      const bool right_type = pl.real() > 1e-9 || (std::abs(pl.real()) <= 1e-9 && outside);
+      if (right_type && dist < dr) dr = dist, right = &pl;
+      if (!right_type && dist < dl) dl = dist, left = &pl;
+    }
+    if (right == nullptr || left == nullptr) return;
+    // Travel direction with `right` on the right: sep rotated by +90 degrees.
+    // It must still head away from the band (left at the upper corner, right
+    // at the lower); otherwise keep the 45-degree crossing through s*.
+    const Complex sep = *right - *left;
+    const Complex through = Complex(0.0, 1.0) * sep / std::abs(sep);
+    if (upper ? through.real() >= 0.0 : through.real() <= 0.0) return;
+    centre = 0.5 * (*right + *left);
+    dir = through;
   };
+  crossing(lo_band, false, shape.c_lo, shape.d_lo);
+  crossing(hi_band, true, shape.c_hi, shape.d_hi);
+  return shape;
+}
+
+// Bernstein-ellipse parameter of the Gauss panels of the phase-free contour
+// inside which a cascade pole must not lie (generic_contour_serves).
+constexpr double kRho = 4.0;
+
+// The quadrature of the far-image contour integral, apart from the phase:
+// node s_n carries weight_n = (ds / 2 pi i) beta S / (s + i k) zeta^(Q0+1),
+// zeta = e^{s e - beta d S}, and the phase sigma enters only through
+// z = e^{-i sigma} zeta: the kernel weight is
+// weight_n e^{-i (Q0+1) sigma} / (1 - z).
+struct FarContour {
+  int first_far = 1;  // Q0 + 1
+  ContourShape shape;
+  std::vector<Complex> s, weight, zeta;
+  std::vector<int> kind;  // 0 vertical segment, 1 upper ray, 2 lower ray, 3 other
+  std::vector<Complex> panel_mid, panel_half;  // Gauss panels (for pole-distance tests)
+  std::vector<double> panel_reach;             // kRho |half|: beyond it a pole is clear
+};
+
+FarContour far_contour(const CascadeGeometry& g, const Resolution& res,
+                       const std::vector<Complex>& poles) {
+  FarContour out;
+  const double dm = g.delta_minus;
+  out.first_far = first_far_image(g, res);
+  const double rate = out.first_far * dm - 2.0;  // slowest decay along the rays
+  const double root = std::sqrt(g.e * g.e - g.beta * g.beta * g.d * g.d);
+  const double omega_star = g.lambda * g.e / root;
+  const double lo_band = -g.nu - omega_star, hi_band = -g.nu + omega_star;
+  out.shape = contour_shape(g, poles);
+  const double eps = out.shape.eps;
 
   // Points near which the integrand is nearly singular: branch points,
   // vortical pole, cascade poles.
@@ -552,11 +607,21 @@ FarImages far_image_contour(const CascadeGeometry& g, const Resolution& res) {
   const GaussRule& rule = gauss(res.contour_nodes);
   const int n = res.contour_nodes;
   const Complex inv_2pi_i = 1.0 / Complex(0.0, 2.0 * kPi);
+  const double q = out.first_far;
   auto add_panel = [&](Complex a, Complex b, int kind) {
     const Complex half = 0.5 * (b - a), mid = 0.5 * (a + b);
+    out.panel_mid.push_back(mid);
+    out.panel_half.push_back(half);
+    out.panel_reach.push_back(kRho * std::abs(half));
     for (int m = 0; m < n; ++m) {
       const Complex s = mid + half * rule.t[m];
-      out.nodes.push_back({s, inv_2pi_i * half * rule.w[m] * kernel(s), kind});
+      const Complex big_s = root_s(g, s);
+      const Complex log_zeta = s * g.e - g.beta * g.d * big_s;
+      out.s.push_back(s);
+      out.zeta.push_back(exp_finite(log_zeta));
+      out.weight.push_back(inv_2pi_i * half * rule.w[m] * g.beta * big_s / (s + Complex(0.0, g.k)) *
+                           exp_finite(q * log_zeta));
+      out.kind.push_back(kind);
     }
   };
   // A straight piece a -> b, split where singular points project onto it and
@@ -602,38 +667,7 @@ FarImages far_image_contour(const CascadeGeometry& g, const Resolution& res) {
       for (auto [x0, x1] : sub) add_panel(a + x0 * dir, a + x1 * dir, kind);
     }
   };
-  // Corner crossings. Near a resonance two poles approach each corner
-  // s* = i omega_+-; the contour must pass between them, the right-type one
-  // (Re s > 0, or on the axis outside the band) to its right. It crosses at
-  // their midpoint, perpendicular to the line joining them; with no such
-  // pair close by, at s* at 45 degrees.
-  auto crossing = [&](double w0, bool upper, Complex& centre, Complex& dir) {
-    centre = Complex(0.0, w0);
-    dir = upper ? Complex(-1.0, 1.0) / std::sqrt(2.0) : Complex(1.0, 1.0) / std::sqrt(2.0);
-    const Complex* right = nullptr;
-    const Complex* left = nullptr;
-    double dr = 1e300, dl = 1e300;
-    for (const Complex& pl : poles) {
-      const double dist = std::abs(pl - centre);
-      if (dist > 2.0 * eps) continue;
-      const bool outside = upper ? pl.imag() > w0 : pl.imag() < w0;
-      const bool right_type = pl.real() > 1e-9 || (std::abs(pl.real()) <= 1e-9 && outside);
-      if (right_type && dist < dr) dr = dist, right = &pl;
-      if (!right_type && dist < dl) dl = dist, left = &pl;
-    }
-    if (right == nullptr || left == nullptr) return;
-    // Travel direction with `right` on the right: sep rotated by +90 degrees.
-    // It must still head away from the band (left at the upper corner, right
-    // at the lower); otherwise keep the 45-degree crossing through s*.
-    const Complex sep = *right - *left;
-    const Complex through = Complex(0.0, 1.0) * sep / std::abs(sep);
-    if (upper ? through.real() >= 0.0 : through.real() <= 0.0) return;
-    centre = 0.5 * (*right + *left);
-    dir = through;
-  };
-  Complex c_lo, d_lo, c_hi, d_hi;
-  crossing(lo_band, false, c_lo, d_lo);
-  crossing(hi_band, true, c_hi, d_hi);
+  const ContourShape& sh = out.shape;
   const Complex v0(eps, lo_band + eps), v1(eps, hi_band - eps);
   const Complex l0(-eps, lo_band - eps), u0(-eps, hi_band + eps);
   // Lower ray (-inf -> l0), lower crossing, vertical, upper crossing, upper ray (u0 -> -inf).
@@ -649,15 +683,185 @@ FarImages far_image_contour(const CascadeGeometry& g, const Resolution& res) {
     }
   };
   add_ray(l0, false);
-  add_segment(l0, c_lo - eps * d_lo, 3);
-  add_segment(c_lo - eps * d_lo, c_lo + eps * d_lo, 3);
-  add_segment(c_lo + eps * d_lo, v0, 3);
+  add_segment(l0, sh.c_lo - eps * sh.d_lo, 3);
+  add_segment(sh.c_lo - eps * sh.d_lo, sh.c_lo + eps * sh.d_lo, 3);
+  add_segment(sh.c_lo + eps * sh.d_lo, v0, 3);
   add_segment(v0, v1, 0);
-  add_segment(v1, c_hi - eps * d_hi, 3);
-  add_segment(c_hi - eps * d_hi, c_hi + eps * d_hi, 3);
-  add_segment(c_hi + eps * d_hi, u0, 3);
+  add_segment(v1, sh.c_hi - eps * sh.d_hi, 3);
+  add_segment(sh.c_hi - eps * sh.d_hi, sh.c_hi + eps * sh.d_hi, 3);
+  add_segment(sh.c_hi + eps * sh.d_hi, u0, 3);
   add_ray(u0, true);
   return out;
+}
+
+// Corners of the contour of `shape`, the rays cut off at Re s = -far.
+std::vector<Complex> contour_corners(const CascadeGeometry& g, const ContourShape& shape,
+                                     double far) {
+  const double root = std::sqrt(g.e * g.e - g.beta * g.beta * g.d * g.d);
+  const double omega_star = g.lambda * g.e / root;
+  const double lo_band = -g.nu - omega_star, hi_band = -g.nu + omega_star;
+  const double eps = shape.eps;
+  return {Complex(-far, lo_band - eps),  Complex(-eps, lo_band - eps),
+          shape.c_lo - eps * shape.d_lo, shape.c_lo + eps * shape.d_lo,
+          Complex(eps, lo_band + eps),   Complex(eps, hi_band - eps),
+          shape.c_hi - eps * shape.d_hi, shape.c_hi + eps * shape.d_hi,
+          Complex(-eps, hi_band + eps),  Complex(-far, hi_band + eps)};
+}
+
+// Winding number of the closed polygon `loop` about p.
+int winding_number(const std::vector<Complex>& loop, Complex p) {
+  double turn = 0.0;
+  for (std::size_t i = 0; i < loop.size(); ++i)
+    turn += std::arg((loop[(i + 1) % loop.size()] - p) / (loop[i] - p));
+  return static_cast<int>(std::lround(turn / (2.0 * kPi)));
+}
+
+// Whether the phase-free contour (built without any cascade pole) serves a
+// phase whose poles are `poles`: no pole lies between it and the contour
+// built for that phase (the integrals are then equal, by Cauchy), and every
+// pole is outside each Gauss panel's Bernstein ellipse of parameter 4. (With
+// 3, the first rungs of the ladder differed from the phase's own graded
+// contour by up to 1.2e-6 on a grid of 4000 cases; with 4, by 5e-9.)
+bool generic_contour_serves(const CascadeGeometry& g, const FarContour& generic,
+                            const std::vector<Complex>& poles) {
+  if (poles.empty()) return true;
+  const ContourShape own = contour_shape(g, poles);
+  if (!(own == generic.shape)) {
+    double far = 1.0;
+    for (const Complex& p : poles) far = std::max(far, 2.0 * std::abs(p));
+    std::vector<Complex> loop = contour_corners(g, generic.shape, far);
+    const std::vector<Complex> back = contour_corners(g, own, far);
+    loop.insert(loop.end(), back.rbegin(), back.rend());
+    for (const Complex& p : poles)
+      if (winding_number(loop, p) != 0) return false;
+  }
+  for (std::size_t i = 0; i < generic.panel_mid.size(); ++i) {
+    const Complex mid = generic.panel_mid[i], half = generic.panel_half[i];
+    const double reach = generic.panel_reach[i];
+    for (const Complex& p : poles) {
+      const Complex d = p - mid;
+      if (std::abs(d.real()) >= reach || std::abs(d.imag()) >= reach) continue;
+      const Complex t = d / half;
+      const Complex r = std::sqrt(t - 1.0) * std::sqrt(t + 1.0);
+      if (std::abs(t + r) < kRho && std::abs(t - r) < kRho) return false;
+    }
+  }
+  return true;
+}
+
+// Kernel weights of the contour nodes at phase sigma.
+void phase_weights(const FarContour& contour, double sigma, std::vector<Complex>& out) {
+  const Complex turn = unit_phase(-sigma);
+  const Complex lead = unit_phase(-static_cast<double>(contour.first_far) * sigma);
+  out.resize(contour.s.size());
+  for (std::size_t i = 0; i < contour.s.size(); ++i)
+    out[i] = lead * contour.weight[i] / (1.0 - turn * contour.zeta[i]);
+}
+// e^{s_n r_c} for every node n and sample point r_c (rows c). The sample
+// points come in pairs r, -r (c and nc - 1 - c): e^{-s r} is the reciprocal.
+Eigen::MatrixXcd exponential_table(const FarContour& contour, const std::vector<double>& rc) {
+  const int nc = static_cast<int>(rc.size());
+  const Eigen::Index nodes = static_cast<Eigen::Index>(contour.s.size());
+  Eigen::MatrixXcd table(nc, nodes);
+  for (Eigen::Index i = 0; i < nodes; ++i) {
+    const Complex s = contour.s[static_cast<std::size_t>(i)];
+    for (int c = 0; c < (nc + 1) / 2; ++c) {
+      const Complex e = exp_finite(s * rc[c]);
+      table(c, i) = e;
+      table(nc - 1 - c, i) = 1.0 / e;
+    }
+  }
+  return table;
+}
+
+// K_far(r_c) = sum_n weight_n e^{s_n r_c} for a contour used once. On the
+// vertical segment Re s is fixed, on each ray Im s is, so one factor is
+// shared and the other is a real exponential or a sincos; e^{-s r} is the
+// conjugate (vertical segment) or reciprocal of e^{s r}.
+Eigen::VectorXcd exponential_sums(const FarContour& contour, const std::vector<Complex>& weight,
+                                  const std::vector<double>& rc) {
+  const int nc = static_cast<int>(rc.size());
+  Eigen::VectorXcd kc(nc);
+  for (int c = 0; c < (nc + 1) / 2; ++c) {
+    const int mirror = nc - 1 - c;
+    Complex vertical[2] = {}, general[2] = {}, ray_sum[2][2] = {};
+    double ray_im[2] = {0.0, 0.0};
+    for (std::size_t n = 0; n < contour.s.size(); ++n) {
+      const Complex s = contour.s[n], w = weight[n];
+      const int kind = contour.kind[n];
+      if (kind == 0) {
+        const Complex e = unit_phase(s.imag() * rc[c]);
+        vertical[0] += w * e;
+        vertical[1] += w * std::conj(e);
+      } else if (kind == 3) {
+        const Complex e = exp_finite(s * rc[c]);
+        general[0] += w * e;
+        general[1] += w / e;
+      } else {
+        const double e = std::exp(s.real() * rc[c]);
+        ray_sum[kind - 1][0] += w * e;
+        ray_sum[kind - 1][1] += w / e;
+        ray_im[kind - 1] = s.imag();
+      }
+    }
+    for (int side = 0; side < (c == mirror ? 1 : 2); ++side) {
+      const double r = side == 0 ? rc[c] : -rc[c];
+      kc[side == 0 ? c : mirror] = general[side] +
+                                   std::exp(contour.shape.eps * r) * vertical[side] +
+                                   unit_phase(ray_im[0] * r) * ray_sum[0][side] +
+                                   unit_phase(ray_im[1] * r) * ray_sum[1][side];
+    }
+  }
+  return kc;
+}
+
+// Solves a x = b (b: one column per right-hand side) by Gaussian elimination
+// with partial pivoting (largest modulus), overwriting a and b with the
+// factors and the solution. For the small dense systems here these plain
+// column-oriented loops are several times faster than the library's blocked
+// LU (measured: 6 us against 15 us for n = 28 and two right-hand sides).
+void solve_in_place(Eigen::MatrixXcd& a, Eigen::MatrixXcd& b) {
+  const Eigen::Index n = a.rows(), m = b.cols();
+  for (Eigen::Index k = 0; k < n; ++k) {
+    Eigen::Index pivot = k;
+    double best = std::norm(a(k, k));
+    for (Eigen::Index i = k + 1; i < n; ++i) {
+      const double v = std::norm(a(i, k));
+      if (v > best) best = v, pivot = i;
+    }
+    if (!(best > 0.0)) throw ConvergenceError("adamczyk_goldstein: singular collocation system");
+    if (pivot != k) {
+      a.row(k).swap(a.row(pivot));
+      b.row(k).swap(b.row(pivot));
+    }
+    const Complex inv = 1.0 / a(k, k);
+    Complex* col_k = &a(0, k);
+    for (Eigen::Index i = k + 1; i < n; ++i) col_k[i] *= inv;
+    auto eliminate = [&](Complex* col) {
+      const Complex f = col[k];
+      for (Eigen::Index i = k + 1; i < n; ++i) col[i] -= col_k[i] * f;
+    };
+    for (Eigen::Index j = k + 1; j < n; ++j) eliminate(&a(0, j));
+    for (Eigen::Index c = 0; c < m; ++c) eliminate(&b(0, c));
+  }
+  for (Eigen::Index k = n - 1; k >= 0; --k) {
+    const Complex inv = 1.0 / a(k, k);
+    const Complex* col_k = &a(0, k);
+    for (Eigen::Index c = 0; c < m; ++c) {
+      Complex* col = &b(0, c);
+      col[k] *= inv;
+      const Complex f = col[k];
+      for (Eigen::Index i = 0; i < k; ++i) col[i] -= col_k[i] * f;
+    }
+  }
+}
+
+// target += factor * source, elementwise (Eigen's expression for a complex
+// scalar times a complex matrix was five times slower than this loop here).
+void add_scaled(Eigen::MatrixXcd& target, Complex factor, const Eigen::MatrixXcd& source) {
+  Complex* dst = target.data();
+  const Complex* src = source.data();
+  for (Eigen::Index i = 0; i < target.size(); ++i) dst[i] += factor * src[i];
 }
 
 // Blade pressure from the emitted downwash, p = (a + H * a) / beta, as a
@@ -711,6 +915,11 @@ struct SigmaFree {
   // mapping the samples to w_j K_far(x_i - x_j), row i + nb j.
   std::vector<double> far_r;
   Eigen::MatrixXd far_interp;
+  // The contour built without cascade poles, which serves every phase whose
+  // poles keep clear of it, and e^{s_n r_c} at its nodes (rows: samples r_c);
+  // made when a phase first uses them.
+  std::optional<FarContour> generic;
+  Eigen::MatrixXcd far_exp;
 };
 
 // Chebyshev points of [-2, 2] and the barycentric interpolation of a function
@@ -769,7 +978,11 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
   const int p = mesh.p();
   out->to_p = pressure_matrix(g, mesh);
   if (isolated) return out;
-  out->from_p = out->to_p.partialPivLu().inverse();
+  {
+    Eigen::MatrixXcd factors = out->to_p;
+    out->from_p = Eigen::MatrixXcd::Identity(nb, nb);
+    solve_in_place(factors, out->from_p);
+  }
   if (contour) far_kernel_interpolation(mesh, far_kernel_points(g, res), *out);
 
   // Wake: a_j + int_0^{x_j} a H(x_j - xi) dxi = 0, marched panel by panel.
@@ -798,7 +1011,9 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
         for (int k = 0; k < p; ++k) c(j, k) += v * lag[k];
       }
     }
-    all.middleRows(first, p) = -c.partialPivLu().solve(b * all.topRows(first));
+    Eigen::MatrixXcd rhs = -(b * all.topRows(first));
+    solve_in_place(c, rhs);
+    all.middleRows(first, p) = rhs;
   }
 
   // Downwash induced on blade 0 by all other sheets. The integral term's
@@ -925,52 +1140,31 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
     for (auto& image : parts->images) {
       if (image.influence.size() == 0)
         image.influence = image.rows * parts->response.topRows(image.rows.cols());
-      system += phase(image.n) * image.influence;
+      add_scaled(system, phase(image.n), image.influence);
     }
   }
   if (contour) {
-    const FarImages far = far_image_contour(g, res);
     // The far kernel K_far(r), r = x - xi in [-2, 2], is analytic there (the
     // far images' Mach lines strike upstream of r = -2 - rate): sampled at
     // Chebyshev points, interpolated to the node pairs by the cached weights.
     const std::vector<double>& rc = parts->far_r;
     const int nc = static_cast<int>(rc.size());
-    Eigen::VectorXd kc_re(nc), kc_im(nc);
-    // e^{s r}: on the vertical segment Re s is fixed, on each ray Im s is, so
-    // one factor is shared and the other is a real exponential or a sincos.
-    // The sample points come in pairs r, -r (c and nc - 1 - c): e^{-s r} is the
-    // conjugate (vertical segment) or reciprocal of e^{s r}.
-    for (int c = 0; c < (nc + 1) / 2; ++c) {
-      const int mirror = nc - 1 - c;
-      Complex vertical[2] = {}, general[2] = {}, ray_sum[2][2] = {};
-      double ray_im[2] = {0.0, 0.0};
-      for (const ContourNode& node : far.nodes) {
-        if (node.kind == 0) {
-          const Complex e = unit_phase(node.s.imag() * rc[c]);
-          vertical[0] += node.weight * e;
-          vertical[1] += node.weight * std::conj(e);
-        } else if (node.kind == 3) {
-          const Complex e = exp_finite(node.s * rc[c]);
-          general[0] += node.weight * e;
-          general[1] += node.weight / e;
-        } else {
-          const double e = std::exp(node.s.real() * rc[c]);
-          ray_sum[node.kind - 1][0] += node.weight * e;
-          ray_sum[node.kind - 1][1] += node.weight / e;
-          ray_im[node.kind - 1] = node.s.imag();
-        }
-      }
-      for (int side = 0; side < (c == mirror ? 1 : 2); ++side) {
-        const double r = side == 0 ? rc[c] : -rc[c];
-        const Complex kc = general[side] + std::exp(far.eps * r) * vertical[side] +
-                           unit_phase(ray_im[0] * r) * ray_sum[0][side] +
-                           unit_phase(ray_im[1] * r) * ray_sum[1][side];
-        const int at = side == 0 ? c : mirror;
-        kc_re[at] = kc.real();
-        kc_im[at] = kc.imag();
-      }
+    const std::vector<Complex> poles = cascade_poles(g);
+    if (res.share_contour && !parts->generic) parts->generic = far_contour(g, res, {});
+    std::vector<Complex> weights;
+    Eigen::VectorXcd kc(nc);
+    if (res.share_contour && generic_contour_serves(g, *parts->generic, poles)) {
+      if (parts->far_exp.size() == 0) parts->far_exp = exponential_table(*parts->generic, rc);
+      phase_weights(*parts->generic, g.sigma, weights);
+      kc = parts->far_exp * Eigen::Map<const Eigen::VectorXcd>(
+                                weights.data(), static_cast<Eigen::Index>(weights.size()));
+    } else {
+      const FarContour own = far_contour(g, res, poles);
+      phase_weights(own, g.sigma, weights);
+      kc = exponential_sums(own, weights, rc);
     }
-    const Eigen::VectorXd k_re = parts->far_interp * kc_re, k_im = parts->far_interp * kc_im;
+    const Eigen::VectorXd k_re = parts->far_interp * kc.real(),
+                          k_im = parts->far_interp * kc.imag();
     Eigen::MatrixXcd k_far(nb, nb);
     for (int j = 0; j < nb; ++j)
       for (int i = 0; i < nb; ++i) {
@@ -979,8 +1173,11 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
       }
     system += k_far;
   }
-  auto lu = system.partialPivLu();
-  return {parts, lu.solve(w_plunge), lu.solve(w_pitch)};
+  Eigen::MatrixXcd rhs(nb, 2);
+  rhs.col(0) = w_plunge;
+  rhs.col(1) = w_pitch;
+  solve_in_place(system, rhs);
+  return {parts, rhs.col(0), rhs.col(1)};
 }
 
 AeroCoefficients loads(const CascadeGeometry& g, const Discrete& s) {

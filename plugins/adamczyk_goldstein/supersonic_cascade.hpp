@@ -37,6 +37,9 @@ struct Resolution {
   int images = 64;         ///< windowed: window length N of the upstream image sum
   int contour_nodes = 8;   ///< contour: Gauss nodes per contour panel
   double far_decay = 1.0;  ///< contour: the far images start where their decay rate is this
+  /// contour: phases whose cascade poles keep clear of the pole-free contour
+  /// share it (and its exponentials) instead of building their own.
+  bool share_contour = true;
 };
 
 /// Everything the method derives from one AeroCase (semichord units).

@@ -378,6 +378,43 @@ TEST(Cascade, FarImageContourAgreesWithWindowedImageSum) {
   }
 }
 
+// The phases of a strip share one contour, built without cascade poles,
+// whenever no pole of the phase lies between it and the phase's own graded
+// contour and none comes near its panels. By Cauchy's theorem both give the
+// same integral; the check is that the quadratures agree too, at the
+// ladder's two coarsest rungs, well below the default tolerance, over
+// phases that do and do not share (near resonance a phase builds its own).
+TEST(Cascade, SharedContourAgreesWithPhaseOwnContour) {
+  struct Case {
+    double mach, k, gap, stagger;
+  };
+  int compared = 0;
+  for (const Case& cs :
+       {Case{1.1, 2.0, 0.84, 45.0}, Case{1.2, 2.0, 0.5, 45.0}, Case{1.43, 0.38, 0.84, 68.0},
+        Case{1.6, 1.0, 1.5, 58.0}, Case{1.3, 0.05, 0.5, 52.0}}) {
+    for (int p = 0; p < 24; ++p) {
+      const AeroCase c = make_case(cs.mach, cs.k, cs.gap, cs.stagger, 15.0 * p + 0.7);
+      if (SupersonicCascade::resonance_margin(c) < SupersonicCascade::kNearResonanceMargin)
+        continue;
+      for (int rung = 0; rung < 2; ++rung) {
+        Resolution shared;
+        shared.nodes_per_panel = rung == 0 ? 6 : 7;
+        shared.max_panel_length = 0.7;
+        shared.contour_nodes = rung == 0 ? 8 : 9;
+        Resolution own = shared;
+        own.share_contour = false;
+        const AeroCoefficients a = SupersonicCascade::evaluate_at(c, shared);
+        const AeroCoefficients b = SupersonicCascade::evaluate_at(c, own);
+        // Measured: at most 6e-8 (coarsest rung, M 1.2, k 2); tolerance 1e-6.
+        EXPECT_LT(max_diff(a, b), 2e-7 * max_abs(b))
+            << "M " << cs.mach << " k " << cs.k << " sigma " << c.ibpa_rad;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 200);
+}
+
 // Close to a resonance two cascade poles pinch the contour at a corner; the
 // contour passes between them on whichever side of the resonance sigma is.
 // The values must converge (ladder estimate) and grow smoothly as the

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <array>
 #include <astromic/errors.hpp>
+#include <boost/math/special_functions/bessel.hpp>
 #include <cmath>
 #include <complex>
 #include <memory>
@@ -123,24 +124,29 @@ const GaussRule& gauss(int n) {
   return rules[std::clamp(n, 1, kMaxNodes)];
 }
 
-// J0 and J1 for z >= 0: piecewise Chebyshev interpolants of
-// std::cyl_bessel_j on unit intervals up to kTableEnd (built once), the
-// Hankel asymptotic expansion beyond. Max error about 1e-15; some fifty times
-// faster than std::cyl_bessel_j, which dominates the cost otherwise.
+// J0 and J1 for z >= 0: piecewise Chebyshev interpolants of Boost's
+// cyl_bessel_j on half-unit intervals up to kTableEnd (built once), the
+// Hankel asymptotic expansion beyond. Largest difference from Boost at 1e6
+// random z in [0, 256]: 2e-15 (std::cyl_bessel_j: 6e-14). Many times faster
+// than either, which would dominate the cost otherwise.
 constexpr int kTableEnd = 256;
-constexpr int kChebDegree = 16;
+constexpr int kIntervalsPerUnit = 2;
+constexpr int kChebDegree = 10;  // on intervals of 1/2: truncation ~ 2 (1/8)^11 / 11! = 6e-18
+constexpr int kCoefficients = kChebDegree + 1;
 
 struct BesselTable {
-  std::vector<double> c0, c1;  // kTableEnd intervals x (kChebDegree + 1) coefficients
-  BesselTable() : c0(kTableEnd * (kChebDegree + 1)), c1(kTableEnd * (kChebDegree + 1)) {
-    const int n = kChebDegree + 1;
+  // Per interval, (J0, J1) coefficient pairs of degree 0..kChebDegree.
+  std::vector<double> c;
+  BesselTable() : c(static_cast<std::size_t>(kTableEnd * kIntervalsPerUnit * kCoefficients * 2)) {
+    const int n = kCoefficients;
     std::vector<double> f0(n), f1(n), th(n);
     for (int j = 0; j < n; ++j) th[j] = kPi * (j + 0.5) / n;
-    for (int iv = 0; iv < kTableEnd; ++iv) {
+    const double width = 1.0 / kIntervalsPerUnit;
+    for (int iv = 0; iv < kTableEnd * kIntervalsPerUnit; ++iv) {
       for (int j = 0; j < n; ++j) {
-        const double z = iv + 0.5 + 0.5 * std::cos(th[j]);
-        f0[j] = std::cyl_bessel_j(0.0, z);
-        f1[j] = std::cyl_bessel_j(1.0, z);
+        const double z = width * (iv + 0.5 + 0.5 * std::cos(th[j]));
+        f0[j] = boost::math::cyl_bessel_j(0, z);
+        f1[j] = boost::math::cyl_bessel_j(1, z);
       }
       for (int m = 0; m < n; ++m) {
         double s0 = 0.0, s1 = 0.0;
@@ -150,8 +156,8 @@ struct BesselTable {
           s1 += f1[j] * t;
         }
         const double scale = (m == 0 ? 1.0 : 2.0) / n;
-        c0[iv * n + m] = s0 * scale;
-        c1[iv * n + m] = s1 * scale;
+        c[static_cast<std::size_t>((iv * n + m) * 2)] = s0 * scale;
+        c[static_cast<std::size_t>((iv * n + m) * 2 + 1)] = s1 * scale;
       }
     }
   }
@@ -160,16 +166,6 @@ struct BesselTable {
 const BesselTable& bessel_table() {
   static const BesselTable table;
   return table;
-}
-
-double clenshaw(const double* c, double t) {
-  double b1 = 0.0, b2 = 0.0;
-  for (int m = kChebDegree; m >= 1; --m) {
-    const double b0 = 2.0 * t * b1 - b2 + c[m];
-    b2 = b1;
-    b1 = b0;
-  }
-  return t * b1 - b2 + c[0];
 }
 
 // Hankel's expansion of J_order(z), z >= kTableEnd (terms shrink fast there).
@@ -187,20 +183,92 @@ double bessel_asymptotic(int order, double z) {
   return std::sqrt(2.0 / (kPi * z)) * (p * std::cos(chi) - q * std::sin(chi));
 }
 
-double bessel_j0(double z) {
-  if (z >= kTableEnd) return bessel_asymptotic(0, z);
-  const int iv = static_cast<int>(z);
-  return clenshaw(&bessel_table().c0[iv * (kChebDegree + 1)], 2.0 * (z - iv) - 1.0);
+struct BesselPair {
+  double j0, j1;
+};
+
+// J0(z) and J1(z) together: the two Clenshaw recurrences share the table
+// lookup and run interleaved.
+BesselPair bessel_j01(double z) {
+  if (z >= kTableEnd) return {bessel_asymptotic(0, z), bessel_asymptotic(1, z)};
+  const int iv = static_cast<int>(z * kIntervalsPerUnit);
+  const double t = 2.0 * (z * kIntervalsPerUnit - iv) - 1.0;
+  const double* c = &bessel_table().c[static_cast<std::size_t>(iv * kCoefficients * 2)];
+  double a1 = 0.0, a2 = 0.0, b1 = 0.0, b2 = 0.0;
+  for (int m = kChebDegree; m >= 1; --m) {
+    const double a0 = 2.0 * t * a1 - a2 + c[2 * m];
+    const double b0 = 2.0 * t * b1 - b2 + c[2 * m + 1];
+    a2 = a1;
+    a1 = a0;
+    b2 = b1;
+    b1 = b0;
+  }
+  return {t * a1 - a2 + c[0], t * b1 - b2 + c[1]};
 }
-double bessel_j1(double z) {
-  if (z >= kTableEnd) return bessel_asymptotic(1, z);
-  const int iv = static_cast<int>(z);
-  return clenshaw(&bessel_table().c1[iv * (kChebDegree + 1)], 2.0 * (z - iv) - 1.0);
-}
+
 // J1(z)/z, regular at z = 0.
 double j1_over_z(double z) {
   if (z < 1e-3) return 0.5 - z * z / 16.0 + z * z * z * z / 384.0;
-  return bessel_j1(z) / z;
+  return bessel_j01(z).j1 / z;
+}
+
+// J0 and J1 at n points. The Clenshaw recurrences are latency-bound, so four
+// independent ones are run interleaved (same arithmetic as bessel_j01).
+void bessel_j01_many(const double* z, double* j0, double* j1, int n) {
+  constexpr int kLanes = 4;
+  const double* coefficients = bessel_table().c.data();
+  int i = 0;
+  for (; i + kLanes <= n; i += kLanes) {
+    bool tabulated = true;
+    for (int l = 0; l < kLanes; ++l) tabulated = tabulated && z[i + l] < kTableEnd;
+    if (!tabulated) {
+      for (int l = 0; l < kLanes; ++l) {
+        const BesselPair pair = bessel_j01(z[i + l]);
+        j0[i + l] = pair.j0;
+        j1[i + l] = pair.j1;
+      }
+      continue;
+    }
+    const double* c[kLanes];
+    double t[kLanes], a1[kLanes] = {}, a2[kLanes] = {}, b1[kLanes] = {}, b2[kLanes] = {};
+    for (int l = 0; l < kLanes; ++l) {
+      const int iv = static_cast<int>(z[i + l] * kIntervalsPerUnit);
+      t[l] = 2.0 * (z[i + l] * kIntervalsPerUnit - iv) - 1.0;
+      c[l] = coefficients + static_cast<std::size_t>(iv * kCoefficients * 2);
+    }
+    for (int m = kChebDegree; m >= 1; --m) {
+      for (int l = 0; l < kLanes; ++l) {
+        const double a0 = 2.0 * t[l] * a1[l] - a2[l] + c[l][2 * m];
+        const double b0 = 2.0 * t[l] * b1[l] - b2[l] + c[l][2 * m + 1];
+        a2[l] = a1[l];
+        a1[l] = a0;
+        b2[l] = b1[l];
+        b1[l] = b0;
+      }
+    }
+    for (int l = 0; l < kLanes; ++l) {
+      j0[i + l] = t[l] * a1[l] - a2[l] + c[l][0];
+      j1[i + l] = t[l] * b1[l] - b2[l] + c[l][1];
+    }
+  }
+  for (; i < n; ++i) {
+    const BesselPair pair = bessel_j01(z[i]);
+    j0[i] = pair.j0;
+    j1[i] = pair.j1;
+  }
+}
+
+// kernel_h0 at n radii r[i], through bessel_j01_many.
+void kernel_h0_many(const CascadeGeometry& g, const double* r, Complex* out, int n) {
+  constexpr int kBatch = 64;
+  double z[kBatch], j0[kBatch], j1[kBatch];
+  for (int start = 0; start < n; start += kBatch) {
+    const int count = std::min(kBatch, n - start);
+    for (int i = 0; i < count; ++i) z[i] = g.lambda * r[start + i];
+    bessel_j01_many(z, j0, j1, count);
+    for (int i = 0; i < count; ++i)
+      out[start + i] = Complex(-g.lambda * j1[i], (g.k - g.nu) * j0[i]);
+  }
 }
 
 // H(r) = (i k + d/dr) [e^{-i nu r} J0(lambda r)]: the pressure kernel of the
@@ -208,13 +276,12 @@ double j1_over_z(double z) {
 // H without its phase: H(r) = e^{-i nu r} kernel_h0(r); node-to-node uses
 // factor the phase as e^{-i nu x_j} e^{i nu x_i} to keep sincos out of loops.
 Complex kernel_h0(const CascadeGeometry& g, double r) {
-  const double z = g.lambda * r;
-  return Complex(-g.lambda * bessel_j1(z), (g.k - g.nu) * bessel_j0(z));
+  const BesselPair j = bessel_j01(g.lambda * r);
+  return Complex(-g.lambda * j.j1, (g.k - g.nu) * j.j0);
 }
 
 Complex kernel_h(const CascadeGeometry& g, double r) {
-  const double z = g.lambda * r;
-  return unit_phase(-g.nu * r) * Complex(-g.lambda * bessel_j1(z), (g.k - g.nu) * bessel_j0(z));
+  return unit_phase(-g.nu * r) * kernel_h0(g, r);
 }
 
 struct Panel {
@@ -873,13 +940,16 @@ Eigen::MatrixXcd pressure_matrix(const CascadeGeometry& g, const Mesh& mesh) {
   for (int j = 0; j < nb; ++j) phase_in[j] = mesh.w(j) * unit_phase(g.nu * mesh.x(j));
   const GaussRule& rule = mesh.rule();
   double lag[kMaxNodes];
+  std::vector<double> radius(nb);
+  std::vector<Complex> kernel(nb);
   for (int i = 0; i < nb; ++i) {
     const double xi = mesh.x(i);
     const Complex phase_out = unit_phase(-g.nu * xi);
     const int last = mesh.find_panel(xi);
     const Panel& pn = mesh.panels()[last];
-    for (int j = 0; j < pn.first; ++j)
-      to_p(i, j) += phase_out * phase_in[j] * kernel_h0(g, xi - mesh.x(j));
+    for (int j = 0; j < pn.first; ++j) radius[j] = xi - mesh.x(j);
+    kernel_h0_many(g, radius.data(), kernel.data(), pn.first);
+    for (int j = 0; j < pn.first; ++j) to_p(i, j) += phase_out * phase_in[j] * kernel[j];
     for (int m = 0; m < p; ++m) {
       const double t = 0.5 * (pn.a + xi) + 0.5 * (xi - pn.a) * rule.t[m];
       const Complex v = 0.5 * (xi - pn.a) * rule.w[m] * kernel_h(g, xi - t);
@@ -906,7 +976,7 @@ struct SigmaFree {
   struct Image {
     int n;
     Eigen::MatrixXcd rows;       // nb x (nodes reached)
-    Eigen::MatrixXcd influence;  // rows * response: T_n P^{-1}, made at the second phase
+    Eigen::MatrixXcd influence;  // rows * response: T_n P^{-1}, made at the third phase
   };
   std::vector<Image> images;
   Eigen::MatrixXcd response;  // sheet downwash at all nodes per unit blade pressure
@@ -936,27 +1006,32 @@ void far_kernel_interpolation(const Mesh& mesh, int nc, SigmaFree& out) {
   for (int c = 0; c < nc / 2; ++c) out.far_r[nc - 1 - c] = -out.far_r[c];
   if (nc % 2 == 1) out.far_r[nc / 2] = 0.0;
   out.far_interp = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(nb) * nb, nc);
+  // The samples are symmetric (r_{nc-1-c} = -r_c, barycentric weights equal
+  // up to a common sign), so the weights at -r are those at r reversed.
   std::vector<double> f(nc);
   for (int j = 0; j < nb; ++j) {
-    for (int i = 0; i < nb; ++i) {
+    for (int i = j; i < nb; ++i) {
       const double r = mesh.x(i) - mesh.x(j);
-      const Eigen::Index row = i + static_cast<Eigen::Index>(nb) * j;
-      double den = 0.0;
       int exact = -1;
-      for (int c = 0; c < nc; ++c) {
-        const double dr = r - out.far_r[c];
-        if (dr == 0.0) {
-          exact = c;
-          break;
-        }
-        f[c] = bw[c] / dr;
-        den += f[c];
-      }
+      for (int c = 0; c < nc; ++c)
+        if (r == out.far_r[c]) exact = c;
       if (exact >= 0) {
-        out.far_interp(row, exact) = mesh.w(j);
+        std::fill(f.begin(), f.end(), 0.0);
+        f[exact] = 1.0;
       } else {
-        for (int c = 0; c < nc; ++c) out.far_interp(row, c) = mesh.w(j) * f[c] / den;
+        double den = 0.0;
+        for (int c = 0; c < nc; ++c) {
+          f[c] = bw[c] / (r - out.far_r[c]);
+          den += f[c];
+        }
+        const double inv = 1.0 / den;
+        for (int c = 0; c < nc; ++c) f[c] *= inv;
       }
+      const Eigen::Index ij = i + static_cast<Eigen::Index>(nb) * j;
+      const Eigen::Index ji = j + static_cast<Eigen::Index>(nb) * i;
+      for (int c = 0; c < nc; ++c) out.far_interp(ij, c) = mesh.w(j) * f[c];
+      if (i != j)
+        for (int c = 0; c < nc; ++c) out.far_interp(ji, c) = mesh.w(i) * f[nc - 1 - c];
     }
   }
 }
@@ -992,6 +1067,8 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
   const auto& panels = mesh.panels();
   const GaussRule& rule = mesh.rule();
   std::vector<Complex> phase_in(nt);  // w_i e^{i nu x_i}
+  std::vector<double> radius(nt);
+  std::vector<Complex> kernel(nt);
   for (int i = 0; i < nt; ++i) phase_in[i] = mesh.w(i) * unit_phase(g.nu * mesh.x(i));
   for (std::size_t pi = mesh.n_blade_panels(); pi < panels.size(); ++pi) {
     const Panel& pn = panels[pi];
@@ -1002,8 +1079,9 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
     for (int j = 0; j < p; ++j) {
       const double xj = mesh.x(first + j);
       const Complex phase_out = unit_phase(-g.nu * xj);
-      for (int i = 0; i < first; ++i)
-        b(j, i) = phase_out * phase_in[i] * kernel_h0(g, xj - mesh.x(i));
+      for (int i = 0; i < first; ++i) radius[i] = xj - mesh.x(i);
+      kernel_h0_many(g, radius.data(), kernel.data(), first);
+      for (int i = 0; i < first; ++i) b(j, i) = phase_out * phase_in[i] * kernel[i];
       for (int m = 0; m < p; ++m) {
         const double t = 0.5 * (pn.a + xj) + 0.5 * (xj - pn.a) * rule.t[m];
         const Complex v = 0.5 * (xj - pn.a) * rule.w[m] * kernel_h(g, xj - t);
@@ -1031,6 +1109,7 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
   // Node values of the sheet downwash per unit blade pressure.
   out->response = all * out->from_p;
   Row row = Row::Zero(nt);
+  std::vector<double> bessel_z(nt), bessel_j0(nt), bessel_j1(nt);
   for (int n : image_ids) {
     // Only nodes up to x = 2 - n e - beta |n| d (the trailing edge's upstream
     // Mach line) are reached.
@@ -1053,7 +1132,15 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
         const int full_end = mesh.panels()[last].first;
         for (int j = 0; j < full_end; ++j) {
           const double du = u - mesh.x(j);
-          row[j] += factor * node_phase[j] * j1_over_z(g.lambda * std::sqrt(du * (du + 2.0 * by)));
+          bessel_z[j] = g.lambda * std::sqrt(du * (du + 2.0 * by));
+        }
+        bessel_j01_many(bessel_z.data(), bessel_j0.data(), bessel_j1.data(), full_end);
+        for (int j = 0; j < full_end; ++j) {
+          const double z = bessel_z[j];
+          // J1(z) / z, regular at z = 0 (as j1_over_z)
+          const double ratio =
+              z < 1e-3 ? 0.5 - z * z / 16.0 + z * z * z * z / 384.0 : bessel_j1[j] / z;
+          row[j] += factor * node_phase[j] * ratio;
         }
         const Panel& pn = mesh.panels()[last];
         const double ub = std::min(u, pn.b);
@@ -1129,9 +1216,11 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
     const double weight = (n < 0 && !contour) ? win[-n] : 1.0;
     return weight * unit_phase(n * g.sigma);
   };
-  // A single phase costs one product (phased rows times the response); from
-  // the second phase on, the per-image products T_n are made once and reused.
-  if (++parts->solves == 1) {
+  // A phase costs one product (phased rows times the response); making the
+  // per-image products T_n costs one such product per image, after which a
+  // phase costs only their sum. They are made at the third phase: a frequency
+  // iteration asks for one or two phases per strip, a full row for all.
+  if (++parts->solves <= 2) {
     Eigen::MatrixXcd rows = Eigen::MatrixXcd::Zero(nb, parts->response.rows());
     for (const auto& image : parts->images)
       rows.leftCols(image.rows.cols()) += phase(image.n) * image.rows;

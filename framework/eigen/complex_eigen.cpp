@@ -39,7 +39,21 @@ void normalize_columns(Eigen::MatrixXcd& vectors) {
   }
 }
 
+// OpenBLAS, linked with this library. Declared here: its cblas.h is not needed.
+extern "C" void openblas_set_num_threads(int num_threads);
+
+// Solves run on the framework's threads; OpenBLAS threads on top of those only
+// oversubscribe the cores (measured: 168-DOF zggev 1.5 s wall for 0.1 s CPU).
+void single_threaded_blas() {
+  static const bool done = [] {
+    openblas_set_num_threads(1);
+    return true;
+  }();
+  (void)done;
+}
+
 GeneralizedEigenResult solve_zggev(const Eigen::MatrixXcd& k, const Eigen::MatrixXcd& b) {
+  single_threaded_blas();
   const auto n = static_cast<lapack_int>(k.rows());
   // zggev overwrites its inputs with the generalized Schur form.
   Eigen::MatrixXcd k_work = k;
@@ -125,6 +139,7 @@ GeneralizedEigenResult solve_eigen_standard(const Eigen::MatrixXcd& k, const Eig
 
 // zgeev on an already reduced A = B^-1 K (overwritten).
 GeneralizedEigenResult zgeev_standard(Eigen::MatrixXcd& reduced) {
+  single_threaded_blas();
   const auto n = static_cast<lapack_int>(reduced.rows());
   GeneralizedEigenResult result;
   result.eigenvalues.resize(n);

@@ -22,6 +22,13 @@
 #include <sstream>
 #include <vector>
 
+// BLAS and LAPACK (OpenBLAS); LAPACK's complex type as std::complex
+// (layout-compatible), which must be set before lapacke.h.
+#include <cblas.h>
+#define lapack_complex_float std::complex<float>
+#define lapack_complex_double std::complex<double>
+#include <lapacke.h>
+
 namespace astromic::supersonic {
 namespace {
 
@@ -882,53 +889,52 @@ Eigen::VectorXcd exponential_sums(const FarContour& contour, const std::vector<C
   return kc;
 }
 
-// Solves a x = b (b: one column per right-hand side) by Gaussian elimination
-// with partial pivoting (largest modulus), overwriting a and b with the
-// factors and the solution. For the small dense systems here these plain
-// column-oriented loops are several times faster than the library's blocked
-// LU (measured: 6 us against 15 us for n = 28 and two right-hand sides).
-void solve_in_place(Eigen::MatrixXcd& a, Eigen::MatrixXcd& b) {
-  const Eigen::Index n = a.rows(), m = b.cols();
-  for (Eigen::Index k = 0; k < n; ++k) {
-    Eigen::Index pivot = k;
-    double best = std::norm(a(k, k));
-    for (Eigen::Index i = k + 1; i < n; ++i) {
-      const double v = std::norm(a(i, k));
-      if (v > best) best = v, pivot = i;
-    }
-    if (!(best > 0.0)) throw ConvergenceError("adamczyk_goldstein: singular collocation system");
-    if (pivot != k) {
-      a.row(k).swap(a.row(pivot));
-      b.row(k).swap(b.row(pivot));
-    }
-    const Complex inv = 1.0 / a(k, k);
-    Complex* col_k = &a(0, k);
-    for (Eigen::Index i = k + 1; i < n; ++i) col_k[i] *= inv;
-    auto eliminate = [&](Complex* col) {
-      const Complex f = col[k];
-      for (Eigen::Index i = k + 1; i < n; ++i) col[i] -= col_k[i] * f;
-    };
-    for (Eigen::Index j = k + 1; j < n; ++j) eliminate(&a(0, j));
-    for (Eigen::Index c = 0; c < m; ++c) eliminate(&b(0, c));
-  }
-  for (Eigen::Index k = n - 1; k >= 0; --k) {
-    const Complex inv = 1.0 / a(k, k);
-    const Complex* col_k = &a(0, k);
-    for (Eigen::Index c = 0; c < m; ++c) {
-      Complex* col = &b(0, c);
-      col[k] *= inv;
-      const Complex f = col[k];
-      for (Eigen::Index i = 0; i < k; ++i) col[i] -= col_k[i] * f;
-    }
-  }
+// The framework evaluates strips on its own threads; OpenBLAS threads on top
+// of those only oversubscribe the cores (a flutter boundary ran 25 times
+// slower). The library is this plugin's own link, so it is set here, once.
+void single_threaded_blas() {
+  static const bool done = [] {
+    openblas_set_num_threads(1);
+    return true;
+  }();
+  (void)done;
 }
 
-// target += factor * source, elementwise (Eigen's expression for a complex
-// scalar times a complex matrix was five times slower than this loop here).
+// Solves a x = b (b: one column per right-hand side) by LU with partial
+// pivoting, overwriting a with the factors and b with the solution. LAPACK's
+// zgesv (OpenBLAS) rather than Eigen's LU: 6.7 against 15 us for n = 28 and
+// two right-hand sides, 43 against 105 us (a plain loop) for n = 63.
+void solve_in_place(Eigen::MatrixXcd& a, Eigen::MatrixXcd& b) {
+  single_threaded_blas();
+  const auto n = static_cast<lapack_int>(a.rows());
+  std::vector<lapack_int> pivots(static_cast<std::size_t>(n));
+  const lapack_int info =
+      LAPACKE_zgesv_work(LAPACK_COL_MAJOR, n, static_cast<lapack_int>(b.cols()), a.data(), n,
+                         pivots.data(), b.data(), static_cast<lapack_int>(b.outerStride()));
+  if (info != 0)
+    throw ConvergenceError("adamczyk_goldstein: singular collocation system (zgesv info " +
+                           std::to_string(info) + ")");
+}
+
+// c = alpha a b + beta c for column-major blocks (unit inner stride) by the
+// BLAS: OpenBLAS's complex kernels are several times Eigen's own at the
+// sizes met here (n ~ 30-100).
+template <class A, class B, class C>
+void multiply_add(Complex alpha, const A& a, const B& b, Complex beta, C&& c) {
+  single_threaded_blas();
+  cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, static_cast<int>(a.rows()),
+              static_cast<int>(b.cols()), static_cast<int>(a.cols()), &alpha, a.data(),
+              static_cast<int>(a.outerStride()), b.data(), static_cast<int>(b.outerStride()), &beta,
+              c.data(), static_cast<int>(c.outerStride()));
+}
+
+// target.leftCols(source.cols()) += factor * source, same row count
+// (Eigen's expression for a complex scalar times a complex matrix was five
+// times slower than this loop here).
 void add_scaled(Eigen::MatrixXcd& target, Complex factor, const Eigen::MatrixXcd& source) {
   Complex* dst = target.data();
   const Complex* src = source.data();
-  for (Eigen::Index i = 0; i < target.size(); ++i) dst[i] += factor * src[i];
+  for (Eigen::Index i = 0; i < source.size(); ++i) dst[i] += factor * src[i];
 }
 
 // Blade pressure from the emitted downwash, p = (a + H * a) / beta, as a
@@ -981,10 +987,14 @@ struct SigmaFree {
   std::vector<Image> images;
   Eigen::MatrixXcd response;  // sheet downwash at all nodes per unit blade pressure
   int solves = 0;             // phases solved with this part (decides when T_n pay off)
-  // Far kernel (contour only): sample points r_c on [-2, 2] and the weights
-  // mapping the samples to w_j K_far(x_i - x_j), row i + nb j.
+  // Far kernel (contour only): sample points r_c on [-2, 2] and two ways to
+  // w_j K_far(x_i - x_j): the Chebyshev series summed at each pair (first
+  // phases), or a matrix of interpolation weights, nb^2 x nc (later phases;
+  // it is larger than all the rest, so it is made only when it pays).
   std::vector<double> far_r;
-  Eigen::MatrixXd far_interp;
+  Eigen::MatrixXd far_cos;     // cos(m theta_c): Chebyshev series from the samples
+  std::vector<double> far_u;   // (x_i - x_j) / 2, pair i + nb j
+  Eigen::MatrixXd far_interp;  // made at the third phase (far_kernel_weights)
   // The contour built without cascade poles, which serves every phase whose
   // poles keep clear of it, and e^{s_n r_c} at its nodes (rows: samples r_c);
   // made when a phase first uses them.
@@ -992,48 +1002,90 @@ struct SigmaFree {
   Eigen::MatrixXcd far_exp;
 };
 
-// Chebyshev points of [-2, 2] and the barycentric interpolation of a function
-// sampled there to every node pair difference r = x_i - x_j, times w_j.
-void far_kernel_interpolation(const Mesh& mesh, int nc, SigmaFree& out) {
+// Chebyshev points of [-2, 2] (the far kernel's samples), the cosines that
+// give its Chebyshev series from them, and every node pair's (x_i - x_j) / 2.
+void far_kernel_samples(const Mesh& mesh, int nc, SigmaFree& out) {
   const int nb = mesh.n_blade();
-  std::vector<double> bw(nc);
   out.far_r.resize(nc);
+  out.far_cos.resize(nc, nc);
   for (int c = 0; c < nc; ++c) {
     const double th = kPi * (c + 0.5) / nc;
     out.far_r[c] = 2.0 * std::cos(th);
-    bw[c] = (c % 2 == 0 ? 1.0 : -1.0) * std::sin(th);
+    for (int m = 0; m < nc; ++m) out.far_cos(m, c) = std::cos(m * th);
   }
   for (int c = 0; c < nc / 2; ++c) out.far_r[nc - 1 - c] = -out.far_r[c];
   if (nc % 2 == 1) out.far_r[nc / 2] = 0.0;
-  out.far_interp = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(nb) * nb, nc);
+  out.far_u.resize(static_cast<std::size_t>(nb) * nb);
+  for (int j = 0; j < nb; ++j)
+    for (int i = 0; i < nb; ++i)
+      out.far_u[static_cast<std::size_t>(i + nb * j)] = 0.5 * (mesh.x(i) - mesh.x(j));
+}
+
+// The barycentric interpolation from the samples to every node pair
+// difference r = x_i - x_j, times w_j (row i + nb j).
+void far_kernel_weights(const Mesh& mesh, SigmaFree& out) {
+  const int nb = mesh.n_blade();
+  const int nc = static_cast<int>(out.far_r.size());
+  std::vector<double> bw(nc);
+  for (int c = 0; c < nc; ++c) bw[c] = (c % 2 == 0 ? 1.0 : -1.0) * std::sin(kPi * (c + 0.5) / nc);
   // The samples are symmetric (r_{nc-1-c} = -r_c, barycentric weights equal
   // up to a common sign), so the weights at -r are those at r reversed.
+  // Filled pair by pair (contiguous), transposed once at the end.
+  Eigen::MatrixXd by_pair(nc, static_cast<Eigen::Index>(nb) * nb);
   std::vector<double> f(nc);
   for (int j = 0; j < nb; ++j) {
     for (int i = j; i < nb; ++i) {
       const double r = mesh.x(i) - mesh.x(j);
-      int exact = -1;
-      for (int c = 0; c < nc; ++c)
-        if (r == out.far_r[c]) exact = c;
-      if (exact >= 0) {
-        std::fill(f.begin(), f.end(), 0.0);
-        f[exact] = 1.0;
-      } else {
-        double den = 0.0;
-        for (int c = 0; c < nc; ++c) {
-          f[c] = bw[c] / (r - out.far_r[c]);
-          den += f[c];
-        }
+      double den = 0.0;
+      for (int c = 0; c < nc; ++c) {
+        f[c] = bw[c] / (r - out.far_r[c]);
+        den += f[c];
+      }
+      if (std::isfinite(den)) {
         const double inv = 1.0 / den;
         for (int c = 0; c < nc; ++c) f[c] *= inv;
+      } else {  // r is a sample point
+        for (int c = 0; c < nc; ++c) f[c] = r == out.far_r[c] ? 1.0 : 0.0;
       }
-      const Eigen::Index ij = i + static_cast<Eigen::Index>(nb) * j;
-      const Eigen::Index ji = j + static_cast<Eigen::Index>(nb) * i;
-      for (int c = 0; c < nc; ++c) out.far_interp(ij, c) = mesh.w(j) * f[c];
+      double* ij = by_pair.col(i + static_cast<Eigen::Index>(nb) * j).data();
+      double* ji = by_pair.col(j + static_cast<Eigen::Index>(nb) * i).data();
+      for (int c = 0; c < nc; ++c) ij[c] = mesh.w(j) * f[c];
       if (i != j)
-        for (int c = 0; c < nc; ++c) out.far_interp(ji, c) = mesh.w(i) * f[nc - 1 - c];
+        for (int c = 0; c < nc; ++c) ji[c] = mesh.w(i) * f[nc - 1 - c];
     }
   }
+  out.far_interp = by_pair.transpose();
+}
+
+// w_j K_far(x_i - x_j) from the samples kc through the Chebyshev series
+// K_far(r) = sum_m a_m T_m(r / 2): the same interpolant as far_interp, summed
+// by Clenshaw at every pair (the pairs form the inner, vectorisable loop).
+void far_kernel_by_series(const SigmaFree& parts, const Mesh& mesh, const Eigen::VectorXcd& kc,
+                          Eigen::MatrixXcd& k_far) {
+  const int nc = static_cast<int>(kc.size());
+  const Eigen::VectorXcd a = parts.far_cos * kc * (2.0 / nc);  // a_0 doubled here
+  const std::size_t pairs = parts.far_u.size();
+  std::vector<double> b1r(pairs, 0.0), b1i(pairs, 0.0), b2r(pairs, 0.0), b2i(pairs, 0.0);
+  const double* u = parts.far_u.data();
+  for (int m = nc - 1; m >= 1; --m) {
+    const double ar = a[m].real(), ai = a[m].imag();
+    for (std::size_t q = 0; q < pairs; ++q) {
+      const double two_u = 2.0 * u[q];
+      const double nr = ar + two_u * b1r[q] - b2r[q];
+      const double ni = ai + two_u * b1i[q] - b2i[q];
+      b2r[q] = b1r[q];
+      b2i[q] = b1i[q];
+      b1r[q] = nr;
+      b1i[q] = ni;
+    }
+  }
+  const int nb = mesh.n_blade();
+  const double a0r = 0.5 * a[0].real(), a0i = 0.5 * a[0].imag();
+  for (int j = 0; j < nb; ++j)
+    for (int i = 0; i < nb; ++i) {
+      const std::size_t q = static_cast<std::size_t>(i + nb * j);
+      k_far(i, j) = mesh.w(j) * Complex(a0r + u[q] * b1r[q] - b2r[q], a0i + u[q] * b1i[q] - b2i[q]);
+    }
 }
 
 std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Resolution& res,
@@ -1058,7 +1110,7 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
     out->from_p = Eigen::MatrixXcd::Identity(nb, nb);
     solve_in_place(factors, out->from_p);
   }
-  if (contour) far_kernel_interpolation(mesh, far_kernel_points(g, res), *out);
+  if (contour) far_kernel_samples(mesh, far_kernel_points(g, res), *out);
 
   // Wake: a_j + int_0^{x_j} a H(x_j - xi) dxi = 0, marched panel by panel.
   Eigen::MatrixXcd all(nt, nb);  // node values in terms of blade unknowns
@@ -1089,7 +1141,8 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
         for (int k = 0; k < p; ++k) c(j, k) += v * lag[k];
       }
     }
-    Eigen::MatrixXcd rhs = -(b * all.topRows(first));
+    Eigen::MatrixXcd rhs(p, nb);
+    multiply_add(-1.0, b, all.topRows(first), 0.0, rhs);
     solve_in_place(c, rhs);
     all.middleRows(first, p) = rhs;
   }
@@ -1107,7 +1160,8 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
   for (int n = 1; n <= n_above; ++n) image_ids.push_back(n);
   for (int q = 1; q < n_img; ++q) image_ids.push_back(-q);
   // Node values of the sheet downwash per unit blade pressure.
-  out->response = all * out->from_p;
+  out->response.resize(nt, nb);
+  multiply_add(1.0, all, out->from_p, 0.0, out->response);
   Row row = Row::Zero(nt);
   std::vector<double> bessel_z(nt), bessel_j0(nt), bessel_j1(nt);
   for (int n : image_ids) {
@@ -1115,9 +1169,10 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
     // Mach line) are reached.
     const double reach = 2.0 - n * g.e - g.beta * std::abs(n) * g.d;
     const int cols = std::min(nt, mesh.panels()[mesh.find_panel(reach)].first + p);
-    Eigen::MatrixXcd inter = Eigen::MatrixXcd::Zero(nb, nt);
+    // Filled row by row (contiguous), stored column-major for the products.
+    Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> inter(nb, cols);
     for (int i = 0; i < nb; ++i) {
-      row.setZero();
+      row.head(cols).setZero();
       const double xi = mesh.x(i);
       auto add_image = [&](Complex weight) {
         const double y = std::abs(n) * g.d;
@@ -1156,9 +1211,9 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
         }
       };
       add_image(1.0);
-      inter.row(i) = row;
+      inter.row(i) = row.head(cols);
     }
-    out->images.push_back({n, inter.leftCols(cols), {}});
+    out->images.push_back({n, Eigen::MatrixXcd(inter), {}});
   }
   return out;
 }
@@ -1220,15 +1275,18 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
   // per-image products T_n costs one such product per image, after which a
   // phase costs only their sum. They are made at the third phase: a frequency
   // iteration asks for one or two phases per strip, a full row for all.
-  if (++parts->solves <= 2) {
+  const bool early_phase = ++parts->solves <= 2;
+  if (early_phase) {
     Eigen::MatrixXcd rows = Eigen::MatrixXcd::Zero(nb, parts->response.rows());
-    for (const auto& image : parts->images)
-      rows.leftCols(image.rows.cols()) += phase(image.n) * image.rows;
-    system += rows * parts->response;
+    for (const auto& image : parts->images) add_scaled(rows, phase(image.n), image.rows);
+    multiply_add(1.0, rows, parts->response, 1.0, system);
   } else {
     for (auto& image : parts->images) {
-      if (image.influence.size() == 0)
-        image.influence = image.rows * parts->response.topRows(image.rows.cols());
+      if (image.influence.size() == 0) {
+        image.influence.resize(nb, nb);
+        multiply_add(1.0, image.rows, parts->response.topRows(image.rows.cols()), 0.0,
+                     image.influence);
+      }
       add_scaled(system, phase(image.n), image.influence);
     }
   }
@@ -1252,14 +1310,19 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
       phase_weights(own, g.sigma, weights);
       kc = exponential_sums(own, weights, rc);
     }
-    const Eigen::VectorXd k_re = parts->far_interp * kc.real(),
-                          k_im = parts->far_interp * kc.imag();
     Eigen::MatrixXcd k_far(nb, nb);
-    for (int j = 0; j < nb; ++j)
-      for (int i = 0; i < nb; ++i) {
-        const Eigen::Index row = i + static_cast<Eigen::Index>(nb) * j;
-        k_far(i, j) = Complex(k_re[row], k_im[row]);
-      }
+    if (early_phase) {
+      far_kernel_by_series(*parts, mesh, kc, k_far);
+    } else {
+      if (parts->far_interp.size() == 0) far_kernel_weights(mesh, *parts);
+      const Eigen::VectorXd k_re = parts->far_interp * kc.real(),
+                            k_im = parts->far_interp * kc.imag();
+      for (int j = 0; j < nb; ++j)
+        for (int i = 0; i < nb; ++i) {
+          const Eigen::Index row = i + static_cast<Eigen::Index>(nb) * j;
+          k_far(i, j) = Complex(k_re[row], k_im[row]);
+        }
+    }
     system += k_far;
   }
   Eigen::MatrixXcd rhs(nb, 2);

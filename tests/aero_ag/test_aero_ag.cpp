@@ -415,6 +415,21 @@ TEST(Cascade, SharedContourAgreesWithPhaseOwnContour) {
   EXPECT_GT(compared, 200);
 }
 
+// A strip's first two phases take cheaper routes than its later ones (the
+// phased image rows times the response instead of the per-image products
+// T_n, the far kernel's Chebyshev series at every node pair instead of the
+// interpolation-weight matrix): both routes must give the same coefficients.
+TEST(Cascade, FirstAndLaterPhasesOfAStripAgree) {
+  const SupersonicCascade model;
+  for (double k : {0.4613, 1.2377}) {
+    const AeroCase first = make_case(1.1, k, 0.6, 57.7, 38.0, 0.1);
+    const AeroCoefficients early = model.evaluate(first);  // a strip not seen before
+    for (int p = 1; p < 6; ++p) model.evaluate(make_case(1.1, k, 0.6, 57.7, 38.0 + 50.0 * p, 0.1));
+    const AeroCoefficients late = model.evaluate(first);
+    EXPECT_LT(max_diff(early, late), 1e-12 * max_abs(late)) << "k " << k;
+  }
+}
+
 // Close to a resonance two cascade poles pinch the contour at a corner; the
 // contour passes between them on whichever side of the resonance sigma is.
 // The values must converge (ladder estimate) and grow smoothly as the

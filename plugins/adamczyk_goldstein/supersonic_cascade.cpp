@@ -28,6 +28,8 @@
 #define lapack_complex_float std::complex<float>
 #define lapack_complex_double std::complex<double>
 #include <lapacke.h>
+// Declared here too: a cblas.h other than OpenBLAS's lacks it.
+extern "C" void openblas_set_num_threads(int num_threads);
 
 namespace astromic::supersonic {
 namespace {

@@ -18,6 +18,14 @@
 #include <mutex>
 #include <optional>
 #include <sstream>
+#include <vector>
+
+// LAPACK (OpenBLAS); its complex type as std::complex (layout-compatible),
+// which must be set before lapacke.h.
+#define lapack_complex_float std::complex<float>
+#define lapack_complex_double std::complex<double>
+#include <lapacke.h>
+extern "C" void openblas_set_num_threads(int num_threads);
 
 namespace astromic::smith {
 namespace {
@@ -44,6 +52,27 @@ cd expm1_complex(cd mu) {
     return mu * (1.0 + mu * (0.5 + mu * (1.0 / 6.0 + mu * (1.0 / 24.0 + mu / 120.0))));
   }
   return exp_finite(mu) - 1.0;
+}
+
+// Solves a x = b in place (LU with partial pivoting) by LAPACK's zgesv,
+// single-threaded: the framework runs evaluations on its own threads, and
+// OpenBLAS threads on top only oversubscribe the cores. For the collocation
+// systems here (n <= 32, two right-hand sides) zgesv takes about half the
+// time of Eigen's LU.
+void solve_in_place(Eigen::MatrixXcd& a, Eigen::MatrixXcd& b) {
+  static const bool single_threaded = [] {
+    openblas_set_num_threads(1);
+    return true;
+  }();
+  (void)single_threaded;
+  const auto n = static_cast<lapack_int>(a.rows());
+  std::vector<lapack_int> pivots(static_cast<std::size_t>(n));
+  const lapack_int info =
+      LAPACKE_zgesv_work(LAPACK_COL_MAJOR, n, static_cast<lapack_int>(b.cols()), a.data(), n,
+                         pivots.data(), b.data(), static_cast<lapack_int>(b.outerStride()));
+  if (info != 0)
+    throw ConvergenceError("smith_subsonic: singular collocation system (zgesv info " +
+                           std::to_string(info) + ")");
 }
 
 std::string format_number(double value) {
@@ -1021,7 +1050,8 @@ SmithCascade::Solution SmithCascade::solve(const AeroCase& c, const Grid& grid,
     rhs(i, 0) = -kI * q.k;                                // plunge h/b = 1 (down)
     rhs(i, 1) = -1.0 - kI * q.k * (grid.x[i] - c.pivot);  // pitch alpha = 1 (LE up)
   }
-  const Eigen::MatrixXcd g = matrix.partialPivLu().solve(rhs);
+  Eigen::MatrixXcd g = rhs;
+  solve_in_place(matrix, g);
   cd lift[2] = {0.0, 0.0}, moment[2] = {0.0, 0.0};
   for (int col = 0; col < 2; ++col) {
     for (int j = 0; j < n; ++j) {

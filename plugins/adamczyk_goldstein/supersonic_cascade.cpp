@@ -215,11 +215,12 @@ BesselPair bessel_j01(double z) {
   return {t * a1 - a2 + c[0], t * b1 - b2 + c[1]};
 }
 
-// J1(z)/z, regular at z = 0.
-double j1_over_z(double z) {
+// J1(z)/z from J1(z), regular at z = 0 (series below z = 1e-3).
+double j1_over_z(double z, double j1) {
   if (z < 1e-3) return 0.5 - z * z / 16.0 + z * z * z * z / 384.0;
-  return bessel_j01(z).j1 / z;
+  return j1 / z;
 }
+double j1_over_z(double z) { return j1_over_z(z, z < 1e-3 ? 0.0 : bessel_j01(z).j1); }
 
 // J0 and J1 at n points. The Clenshaw recurrences are latency-bound, so four
 // independent ones are run interleaved (same arithmetic as bessel_j01).
@@ -1193,11 +1194,7 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
         }
         bessel_j01_many(bessel_z.data(), bessel_j0.data(), bessel_j1.data(), full_end);
         for (int j = 0; j < full_end; ++j) {
-          const double z = bessel_z[j];
-          // J1(z) / z, regular at z = 0 (as j1_over_z)
-          const double ratio =
-              z < 1e-3 ? 0.5 - z * z / 16.0 + z * z * z * z / 384.0 : bessel_j1[j] / z;
-          row[j] += factor * node_phase[j] * ratio;
+          row[j] += factor * node_phase[j] * j1_over_z(bessel_z[j], bessel_j1[j]);
         }
         const Panel& pn = mesh.panels()[last];
         const double ub = std::min(u, pn.b);

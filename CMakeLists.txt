@@ -53,6 +53,16 @@ endif()
 
 add_subdirectory(sdk)
 
+# LAPACKE and OpenBLAS for the aero plugins' dense solves and products (the
+# eigensolver, framework/eigen, finds the same libraries for zggev).
+find_path(ASTROMIC_LAPACKE_INCLUDE_DIR lapacke.h REQUIRED)
+find_library(ASTROMIC_LAPACKE_LIBRARY lapacke REQUIRED)
+find_library(ASTROMIC_OPENBLAS_LIBRARY openblas REQUIRED)
+add_library(astromic_dense_lapack INTERFACE)
+target_include_directories(astromic_dense_lapack INTERFACE ${ASTROMIC_LAPACKE_INCLUDE_DIR})
+target_link_libraries(astromic_dense_lapack INTERFACE ${ASTROMIC_LAPACKE_LIBRARY}
+                                                      ${ASTROMIC_OPENBLAS_LIBRARY})
+
 # Every plugin folder builds a static adapter library (built-in use) and a
 # MODULE library loaded at run time with Boost.DLL.
 set(ASTROMIC_PLUGIN_DIRS

@@ -5,12 +5,8 @@ add_library(astromic_ag_core STATIC supersonic_cascade.cpp)
 target_include_directories(astromic_ag_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Complex products and LU solves go to BLAS/LAPACK (OpenBLAS, as for the
 # eigensolver): several times Eigen's own kernels at these sizes.
-find_path(ASTROMIC_AG_LAPACKE_INCLUDE_DIR lapacke.h REQUIRED)
-find_library(ASTROMIC_AG_LAPACKE_LIBRARY lapacke REQUIRED)
-find_library(ASTROMIC_AG_BLAS_LIBRARY openblas REQUIRED)
-target_include_directories(astromic_ag_core PRIVATE ${ASTROMIC_AG_LAPACKE_INCLUDE_DIR})
 target_link_libraries(astromic_ag_core PUBLIC astromic::sdk Eigen3::Eigen
-                                       PRIVATE ${ASTROMIC_AG_LAPACKE_LIBRARY} ${ASTROMIC_AG_BLAS_LIBRARY})
+                                       PRIVATE astromic_dense_lapack)
 # Hidden visibility so that the MODULE exports only the plugin entry points.
 set_target_properties(astromic_ag_core PROPERTIES POSITION_INDEPENDENT_CODE ON
                                                   CXX_VISIBILITY_PRESET hidden

@@ -8,12 +8,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 add_library(astromic_smith_core STATIC smith_cascade.cpp)
 target_include_directories(astromic_smith_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # The collocation systems are solved by LAPACK (OpenBLAS, as for the eigensolver).
-find_path(ASTROMIC_SMITH_LAPACKE_INCLUDE_DIR lapacke.h REQUIRED)
-find_library(ASTROMIC_SMITH_LAPACKE_LIBRARY lapacke REQUIRED)
-find_library(ASTROMIC_SMITH_BLAS_LIBRARY openblas REQUIRED)
-target_include_directories(astromic_smith_core PRIVATE ${ASTROMIC_SMITH_LAPACKE_INCLUDE_DIR})
 target_link_libraries(astromic_smith_core PUBLIC astromic::sdk Eigen3::Eigen
-                      PRIVATE ${ASTROMIC_SMITH_LAPACKE_LIBRARY} ${ASTROMIC_SMITH_BLAS_LIBRARY})
+                      PRIVATE astromic_dense_lapack)
 set_target_properties(astromic_smith_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Complex products and quotients of finite numbers without the C99 Annex G
 # inf/nan recovery (a library call per operation otherwise); the theory never

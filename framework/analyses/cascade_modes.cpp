@@ -59,10 +59,10 @@ std::vector<ParameterSpec> mode_settings_parameters() {
        0.0,
        1e6,
        {},
-       "0: all modes of interest; n > 0: the n least stable at omega0 are iterated, then n at "
-       "a time while a remaining one could still become the least stable (its mu_bar at omega0 "
-       "plus twice the largest change iteration made to an iterated mode reaches the least "
-       "stable iterated mu_bar); without frequency iteration, the n least stable"},
+       "0: all modes of interest; n > 0: the max(n, 4) least stable at omega0 are iterated, "
+       "then n at a time while a remaining one could still become the least stable (its mu_bar "
+       "at omega0 plus twice the largest change iteration made to an iterated mode reaches the "
+       "least stable iterated mu_bar); without frequency iteration, the n least stable"},
       {"frequency_window",
        ParameterType::real_array,
        "1",
@@ -171,12 +171,21 @@ CascadeModesResult cascade_modes(const model::Study& study, const OperatingPoint
       // any iterated mode stays below the least stable iterated mu_bar. (The
       // iteration moves the modes of a mistuned cluster past each other; a
       // fixed count of four missed the critical mode at some speeds.)
+      //
+      // The largest change is estimated from at least kFirstBatch modes: from
+      // one or two it missed an outlier. (Tuned rotor, M_ax 0.3, 378.6 rad/s,
+      // omega0 1391.1 rad/s: the four least stable at omega0 moved by
+      // 1.1e-4 to 3.9e-4, but the fourth, IBPA 51.4 deg, by 1.9e-3, from
+      // -1.5e-3 to +3.7e-4; with n = 1 or 2 the first three predicted that it
+      // could not overtake, and the search reported a stable mode instead.)
+      constexpr std::size_t kFirstBatch = 4;
       const std::size_t batch = static_cast<std::size_t>(settings.least_stable_only);
       double best = -1e300, shift = 0.0;
       std::size_t next = 0;
       while (next < chosen.size()) {
         std::vector<CascadeEigenpair> group;
-        while (next < chosen.size() && group.size() < batch &&
+        const std::size_t size = iterated.empty() ? std::max(batch, kFirstBatch) : batch;
+        while (next < chosen.size() && group.size() < size &&
                (iterated.empty() || start_mu[next] + 2.0 * shift >= best)) {
           group.push_back(chosen[next++]);
         }

@@ -138,3 +138,32 @@ TEST(Mistuning, LeastStableOnlyFindsTheLeastStableOfAllModes) {
   EXPECT_NEAR(s.frequency_hz, a.frequency_hz, 1e-6);
   EXPECT_LT(some.modes.size(), all.modes.size()) << "nothing was left out";
 }
+
+// The same for a tuned rotor with one mode per batch: the first batch still
+// holds four modes. At M_ax 0.3, 378.6 rad/s the least stable mode (IBPA
+// 51.4 deg, mu_bar about +3.7e-4) is the fourth at omega0 and changes by
+// 1.9e-3 in its iteration, five times more than the three above it; an
+// estimate from those three alone leaves it out.
+TEST(Mistuning, LeastStableOnlyWithOneModePerBatchFindsTheOutlier) {
+  model::StudyOptions options;
+  options.scan_plugin_directories = false;
+  options.builtins = plugins::builtin_plugin_entries();
+  const model::Study study = model::load_study(
+      std::string(ASTROMIC_SOURCE_DIR) + "/configs/nasa_fan/tuned_design_point.toml", options,
+      analyses::analysis_definitions());
+  OperatingPoint op = study.operating_point.value_or(OperatingPoint{});
+  op.rotor_speed_rad_s = 378.6;
+  op.axial_mach = 0.3;
+  analyses::CascadeModesSettings settings = analyses::read_mode_settings(study.analysis_parameters);
+  settings.least_stable_only = 1;
+  const auto some = analyses::cascade_modes(study, op, settings);
+  settings.least_stable_only = 0;
+  const auto all = analyses::cascade_modes(study, op, settings);
+  const auto& a = all.modes.at(all.least_stable).summary;
+  const auto& s = some.modes.at(some.least_stable).summary;
+  std::cout << "least stable: mu_bar " << a.mu_bar << " at IBPA " << a.ibpa_deg << " deg; "
+            << some.modes.size() << " of " << all.modes.size() << " modes iterated\n";
+  EXPECT_NEAR(s.mu_bar, a.mu_bar, 1e-9);
+  EXPECT_NEAR(s.ibpa_deg, a.ibpa_deg, 1e-9);
+  EXPECT_LT(some.modes.size(), all.modes.size()) << "nothing was left out";
+}

@@ -128,9 +128,15 @@ CascadeModesResult cascade_modes(const model::Study& study, const OperatingPoint
   result.omega0_rad_s = settings.reference_frequency_rad_s ? *settings.reference_frequency_rad_s
                                                            : first_torsion_frequency(study, op);
   result.cascade = model::assemble_cascade(study, op);
+  // With frequency iteration the solve at omega0 only ranks the modes and
+  // starts their iterations (which use the exact aerodynamics): screening
+  // accuracy does for it.
+  const model::Accuracy at_omega0 = settings.frequency_iteration && study.aero
+                                        ? model::Accuracy::screening
+                                        : model::Accuracy::exact;
   const std::vector<CascadeEigenpair> start =
       model::solve_cascade(study, result.cascade, op, result.omega0_rad_s, result.omega0_rad_s,
-                           &result.problem, nullptr, &result.strips);
+                           &result.problem, nullptr, &result.strips, at_omega0);
   std::vector<CascadeEigenpair> chosen;
   for (const auto& pair : start) {
     const EigenSummary s = summarize(pair, result.problem, result.cascade.blades);

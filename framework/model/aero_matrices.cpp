@@ -15,8 +15,10 @@ std::size_t AeroMatrixBuilder::cache_size() const {
   return cache_.size();
 }
 
-AeroCoefficients AeroMatrixBuilder::coefficients(AeroRegime regime, const AeroCase& c) const {
-  const Key key{regime == AeroRegime::subsonic ? 0 : 1,
+AeroCoefficients AeroMatrixBuilder::coefficients(AeroRegime regime, const AeroCase& c,
+                                                 Accuracy accuracy) const {
+  const bool screening = accuracy == Accuracy::screening;
+  const Key key{(regime == AeroRegime::subsonic ? 0 : 1) + (screening ? 2 : 0),
                 c.mach,
                 c.reduced_frequency,
                 c.gap_chord,
@@ -32,6 +34,11 @@ AeroCoefficients AeroMatrixBuilder::coefficients(AeroRegime regime, const AeroCa
   }
   const AeroModel* model =
       regime == AeroRegime::subsonic ? models_.subsonic.get() : models_.supersonic.get();
+  if (screening) {
+    const AeroModel* cheap = regime == AeroRegime::subsonic ? models_.subsonic_screening.get()
+                                                            : models_.supersonic_screening.get();
+    if (cheap && model) model = cheap;
+  }
   if (!model) {
     throw DomainError("a strip has supersonic chordwise flow (M = " + std::to_string(c.mach) +
                       ") but no supersonic aero model is configured ([aero.supersonic])");
@@ -43,11 +50,9 @@ AeroCoefficients AeroMatrixBuilder::coefficients(AeroRegime regime, const AeroCa
   return result;
 }
 
-std::vector<Eigen::MatrixXcd> AeroMatrixBuilder::build(const BladeMatrices& blade,
-                                                       const OperatingPoint& op, int blade_count,
-                                                       double omega_rad_s,
-                                                       std::vector<StripAeroReport>* report,
-                                                       const std::vector<int>* phases) const {
+std::vector<Eigen::MatrixXcd> AeroMatrixBuilder::build(
+    const BladeMatrices& blade, const OperatingPoint& op, int blade_count, double omega_rad_s,
+    std::vector<StripAeroReport>* report, const std::vector<int>* phases, Accuracy accuracy) const {
   const Eigen::Index n = blade.mass.rows();
   const std::size_t strips = blade.strips.size();
   struct StripSetup {
@@ -91,7 +96,7 @@ std::vector<Eigen::MatrixXcd> AeroMatrixBuilder::build(const BladeMatrices& blad
         c.stagger_rad = s.stagger_rad;
         c.ibpa_rad = 2.0 * std::numbers::pi * r / blade_count;
         c.pivot = s.pivot;
-        coefficients_table[idx] = coefficients(setup[j].theory.regime, c);
+        coefficients_table[idx] = coefficients(setup[j].theory.regime, c, accuracy);
       }
     } catch (...) {
       error = std::current_exception();

@@ -24,9 +24,18 @@ struct AeroModels {
   std::shared_ptr<const AeroModel> subsonic;
   std::shared_ptr<const AeroModel>
       supersonic;  ///< may be null: supersonic strips are then an error
+  /// Cheaper instances for ranking modes (see Accuracy::screening); null:
+  /// the models above serve.
+  std::shared_ptr<const AeroModel> subsonic_screening, supersonic_screening;
   std::string subsonic_name, supersonic_name;
   TransonicRule rule;
 };
+
+/// exact: the aero models as configured. screening: their cheaper
+/// instances, accurate to about 1e-3 (relative), used only where the
+/// result is re-computed with the exact models (the modes' starting point
+/// before their frequency iteration).
+enum class Accuracy { exact, screening };
 
 /// What was used at one strip (reported in results).
 struct StripAeroReport {
@@ -53,10 +62,12 @@ class AeroMatrixBuilder {
   std::vector<Eigen::MatrixXcd> build(const BladeMatrices& blade, const OperatingPoint& op,
                                       int blade_count, double omega_rad_s,
                                       std::vector<StripAeroReport>* report = nullptr,
-                                      const std::vector<int>* phases = nullptr) const;
+                                      const std::vector<int>* phases = nullptr,
+                                      Accuracy accuracy = Accuracy::exact) const;
 
   /// Coefficients of one case through the cache (thread-safe).
-  AeroCoefficients coefficients(AeroRegime regime, const AeroCase& c) const;
+  AeroCoefficients coefficients(AeroRegime regime, const AeroCase& c,
+                                Accuracy accuracy = Accuracy::exact) const;
 
   std::size_t cache_size() const;
   std::size_t cache_hits() const { return hits_; }

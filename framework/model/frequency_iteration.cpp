@@ -14,9 +14,10 @@ std::vector<CascadeEigenpair> solve_cascade(const Study& study, const AssembledC
                                             const OperatingPoint& op, double omega0_rad_s,
                                             double omega_aero_rad_s, CascadeProblem* problem_out,
                                             const std::vector<int>* phases,
-                                            std::vector<StripAeroReport>* report) {
+                                            std::vector<StripAeroReport>* report,
+                                            Accuracy accuracy) {
   CascadeProblem problem =
-      make_problem(study, cascade, op, omega0_rad_s, omega_aero_rad_s, report, phases);
+      make_problem(study, cascade, op, omega0_rad_s, omega_aero_rad_s, report, phases, accuracy);
   std::vector<CascadeEigenpair> pairs = study.solver->solve(problem);
   if (problem_out) *problem_out = std::move(problem);
   return pairs;

@@ -29,7 +29,8 @@ std::vector<CascadeEigenpair> solve_cascade(const Study& study, const AssembledC
                                             const OperatingPoint& op, double omega0_rad_s,
                                             double omega_aero_rad_s, CascadeProblem* problem_out,
                                             const std::vector<int>* phases = nullptr,
-                                            std::vector<StripAeroReport>* report = nullptr);
+                                            std::vector<StripAeroReport>* report = nullptr,
+                                            Accuracy accuracy = Accuracy::exact);
 
 /// Iterates each of `start` (eigenpairs of a solve at omega0) to its own
 /// frequency. Independent modes run on study.threads threads; the result

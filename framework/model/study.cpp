@@ -199,6 +199,38 @@ std::shared_ptr<Interface> instantiate(Study& study, const PluginUse& use, Issue
   return nullptr;
 }
 
+// A second instance of an aero plugin for ranking modes (Accuracy::screening):
+// its boolean parameter `screening` set when it declares one, else its
+// `tolerance` raised to 1e-3; null (the configured instance serves) when it
+// declares neither or the instance cannot be made.
+std::shared_ptr<AeroModel> screening_instance(Study& study, const PluginUse& use) {
+  constexpr double kScreeningTolerance = 1e-3;
+  ParameterSet parameters = use.parameters;
+  bool changed = false;
+  for (const ParameterSpec& spec : use.record->descriptor.parameters) {
+    if (spec.name == "screening" && spec.type == ParameterType::boolean) {
+      parameters.set("screening", true);
+      changed = true;
+    }
+  }
+  if (!changed) {
+    for (const ParameterSpec& spec : use.record->descriptor.parameters) {
+      if (spec.name != "tolerance" || spec.type != ParameterType::real) continue;
+      if (spec.maximum && *spec.maximum < kScreeningTolerance) continue;
+      if (parameters.has("tolerance") && parameters.get_real("tolerance") >= kScreeningTolerance)
+        continue;
+      parameters.set("tolerance", kScreeningTolerance);
+      changed = true;
+    }
+  }
+  if (!changed) return nullptr;
+  try {
+    return study.registry.create_as<AeroModel>(*use.record, parameters);
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+}
+
 Study build_study(config::ConfigDocument doc, const StudyOptions& options,
                   const std::vector<AnalysisDefinition>& analyses) {
   Study study;
@@ -307,10 +339,12 @@ Study build_study(config::ConfigDocument doc, const StudyOptions& options,
     if (use.section == "solver") study.solver = instantiate<CascadeSolver>(study, use, issues);
     if (use.section == "aero.subsonic") {
       aero.subsonic = instantiate<AeroModel>(study, use, issues);
+      aero.subsonic_screening = screening_instance(study, use);
       aero.subsonic_name = use.record->descriptor.name;
     }
     if (use.section == "aero.supersonic") {
       aero.supersonic = instantiate<AeroModel>(study, use, issues);
+      aero.supersonic_screening = screening_instance(study, use);
       aero.supersonic_name = use.record->descriptor.name;
     }
   }
@@ -430,7 +464,8 @@ AssembledCascade assemble_cascade(const Study& study, const OperatingPoint& op) 
 
 CascadeProblem make_problem(const Study& study, const AssembledCascade& cascade,
                             const OperatingPoint& op, double omega0_rad_s, double omega_aero_rad_s,
-                            std::vector<StripAeroReport>* report, const std::vector<int>* phases) {
+                            std::vector<StripAeroReport>* report, const std::vector<int>* phases,
+                            Accuracy accuracy) {
   CascadeProblem problem;
   problem.blade_count = static_cast<int>(cascade.blades.size());
   problem.reference_frequency_rad_s = omega0_rad_s;
@@ -444,7 +479,7 @@ CascadeProblem make_problem(const Study& study, const AssembledCascade& cascade,
     // Mistuning changes stiffness or mass, not the mode-shape kinematics of
     // the strips: blade 0's strips stand for every blade.
     problem.aero = study.aero->build(cascade.blades.front(), op, problem.blade_count,
-                                     omega_aero_rad_s, report, phases);
+                                     omega_aero_rad_s, report, phases, accuracy);
   } else {
     problem.aero.assign(problem.blade_count, Eigen::MatrixXcd::Zero(dofs, dofs));
   }

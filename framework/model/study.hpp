@@ -85,6 +85,7 @@ AssembledCascade assemble_cascade(const Study& study, const OperatingPoint& op);
 CascadeProblem make_problem(const Study& study, const AssembledCascade& cascade,
                             const OperatingPoint& op, double omega0_rad_s, double omega_aero_rad_s,
                             std::vector<StripAeroReport>* report = nullptr,
-                            const std::vector<int>* phases = nullptr);
+                            const std::vector<int>* phases = nullptr,
+                            Accuracy accuracy = Accuracy::exact);
 
 }  // namespace astromic::model

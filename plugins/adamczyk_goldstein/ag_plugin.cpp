@@ -32,6 +32,7 @@ class AdamczykGoldsteinModel final : public astromic::AeroModel {
 astromic::Plugin* create_model(const astromic::ParameterSet& parameters) {
   astromic::supersonic::Options options;
   if (parameters.has("tolerance")) options.tolerance = parameters.get_real("tolerance");
+  if (parameters.has("screening")) options.screening = parameters.get_bool("screening");
   return new AdamczykGoldsteinModel(options);
 }
 
@@ -45,20 +46,33 @@ const astromic::PluginEntry& adamczyk_goldstein_entry() {
           astromic::PluginDescriptor{
               .name = "adamczyk_goldstein",
               .kind = astromic::PluginKind::aero_model,
-              .version = "1.0.0",
+              .version = "1.1.0",
               .description = "Supersonic flat-plate cascade with subsonic leading-edge locus "
                              "(Adamczyk & Goldstein 1978 problem), Mach-wedge integral equations",
-              .parameters = {astromic::ParameterSpec{
-                  .name = "tolerance",
-                  .type = astromic::ParameterType::real,
-                  .unit = "1",
-                  .default_value = astromic::ParameterValue(1e-6),
-                  .minimum = 1e-12,
-                  .maximum = 1e-2,
-                  .choices = {},
-                  .description =
-                      "target accuracy of the coefficients, relative to max(1, max |l_xy|)",
-                  .required = false}}},
+              .parameters =
+                  {astromic::ParameterSpec{
+                       .name = "tolerance",
+                       .type = astromic::ParameterType::real,
+                       .unit = "1",
+                       .default_value = astromic::ParameterValue(1e-6),
+                       .minimum = 1e-12,
+                       .maximum = 1e-2,
+                       .choices = {},
+                       .description =
+                           "target accuracy of the coefficients, relative to max(1, max |l_xy|)",
+                       .required = false},
+                   astromic::ParameterSpec{
+                       .name = "screening",
+                       .type = astromic::ParameterType::boolean,
+                       .unit = "",
+                       .default_value = astromic::ParameterValue(false),
+                       .minimum = {},
+                       .maximum = {},
+                       .choices = {},
+                       .description = "coarsest discretisation only, no error estimate "
+                                      "(error_estimate = inf); the framework sets it on a second "
+                                      "instance that ranks modes before their frequency iteration",
+                       .required = false}}},
       .create = &create_model};
   return entry;
 }

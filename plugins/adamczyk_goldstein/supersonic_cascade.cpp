@@ -17,6 +17,7 @@
 #include <boost/math/special_functions/bessel.hpp>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -1501,6 +1502,10 @@ AeroCoefficients SupersonicCascade::evaluate(const AeroCase& c) const {
   AeroCoefficients cur = prev;
   double err = 1e300;
   bool converged = false;
+  if (options_.screening) {
+    err = std::numeric_limits<double>::infinity();
+    converged = true;
+  }
   for (std::size_t i = 1; i < std::size(kLadder) && !converged; ++i) {
     cur = at(kLadder[i]);
     err = max_abs_diff(cur, prev);

@@ -17,6 +17,9 @@ namespace astromic::supersonic {
 
 struct Options {
   double tolerance = 1e-6;  ///< target absolute accuracy, relative to max |l_xy|
+  /// The first rung of the ladder alone, without an error estimate
+  /// (error_estimate = +inf): for ranking modes, not for results.
+  bool screening = false;
 };
 
 /// How the infinite sum over the upstream blade images is taken.

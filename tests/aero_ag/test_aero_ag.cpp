@@ -615,9 +615,10 @@ TEST(Plugin, DescriptorAndFactory) {
   const astromic::PluginEntry& entry = adamczyk_goldstein_entry();
   EXPECT_EQ(entry.descriptor.name, "adamczyk_goldstein");
   EXPECT_EQ(entry.descriptor.kind, astromic::PluginKind::aero_model);
-  EXPECT_EQ(entry.descriptor.version, "1.0.0");
-  ASSERT_EQ(entry.descriptor.parameters.size(), 1u);
+  EXPECT_EQ(entry.descriptor.version, "1.1.0");
+  ASSERT_EQ(entry.descriptor.parameters.size(), 2u);
   EXPECT_EQ(entry.descriptor.parameters[0].name, "tolerance");
+  EXPECT_EQ(entry.descriptor.parameters[1].name, "screening");
   astromic::ParameterSet params;
   params.set("tolerance", 1e-3);
   std::unique_ptr<astromic::Plugin> plugin(entry.create(params));
@@ -626,6 +627,37 @@ TEST(Plugin, DescriptorAndFactory) {
   EXPECT_FALSE(model->check(make_case(0.8, 0.4, 0.7, 60.0, 0.0)).empty());
   const AeroCoefficients r = model->coefficients(make_case(1.3, 0.4, 0.7, 60.0, 90.0));
   EXPECT_LT(r.error_estimate, 1e-3 * max_abs(r));
+}
+
+// The screening instance (first rung only, for ranking modes) is within
+// 1e-4 of max |l| of the converged values on strips of the paper's blade,
+// including the transonic rule's M = 1.1 strip, and says that it did not
+// estimate its error.
+TEST(Plugin, ScreeningIsCloseToTheConvergedValues) {
+  const astromic::PluginEntry& entry = adamczyk_goldstein_entry();
+  astromic::ParameterSet exact_params, screening_params;
+  exact_params.set("tolerance", 1e-6);
+  screening_params.set("tolerance", 1e-6);
+  screening_params.set("screening", true);
+  std::unique_ptr<astromic::Plugin> exact_plugin(entry.create(exact_params));
+  std::unique_ptr<astromic::Plugin> screening_plugin(entry.create(screening_params));
+  const auto& exact = dynamic_cast<const astromic::AeroModel&>(*exact_plugin);
+  const auto& screening = dynamic_cast<const astromic::AeroModel&>(*screening_plugin);
+  struct Strip {
+    double mach, k, gap, stagger_deg;
+  };
+  const Strip strips[] = {
+      {1.1, 0.42, 0.66, 57.73}, {1.25, 0.37, 0.75, 61.84}, {1.38, 0.36, 0.82, 66.9}};
+  for (const Strip& s : strips) {
+    for (double sigma_deg : {0.0, 64.3, 90.0, 218.6, 321.4}) {
+      const auto c = make_case(s.mach, s.k, s.gap, s.stagger_deg, sigma_deg);
+      const AeroCoefficients a = exact.coefficients(c);
+      const AeroCoefficients b = screening.coefficients(c);
+      EXPECT_LT(max_diff(a, b), 1e-4 * max_abs(a))
+          << "M " << s.mach << ", sigma " << sigma_deg << " deg";
+      EXPECT_TRUE(std::isinf(b.error_estimate));
+    }
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // against the paper's formulas and an end-to-end classical flutter case.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -86,6 +87,47 @@ TEST(AeroMatrix, StripTheoryFormulaForOneSection) {
   EXPECT_NEAR(std::abs(a[1](0, 1) - scale * l.l_ha), 0.0, 1e-12 * scale * std::abs(l.l_ha));
   EXPECT_NEAR(std::abs(a[1](1, 0) - scale * l.l_ah), 0.0, 1e-12 * scale * std::abs(l.l_ah));
   EXPECT_NEAR(std::abs(a[1](1, 1) - scale * l.l_aa), 0.0, 1e-12 * scale * std::abs(l.l_aa));
+}
+
+// The screening instances that rank modes before their frequency iteration:
+// the supersonic plugin's `screening` switch (first rung, no estimate), the
+// subsonic plugin's tolerance raised to 1e-3. Both stay within 2e-3 of the
+// converged coefficients on strips of the paper's fan; the exact models are
+// untouched.
+TEST(AeroMatrix, ScreeningInstancesAreCoarseButClose) {
+  const Study study =
+      load_study(std::string(ASTROMIC_SOURCE_DIR) + "/configs/nasa_fan/tuned_design_point.toml",
+                 builtin_options(), analyses::analysis_definitions());
+  ASSERT_TRUE(study.aero);
+  struct Strip {
+    AeroRegime regime;
+    double mach, k, gap, stagger_deg;
+  };
+  const Strip strips[] = {{AeroRegime::subsonic, 0.9, 0.45, 0.59, 52.8},
+                          {AeroRegime::subsonic, 0.76, 0.51, 0.47, 44.4},
+                          {AeroRegime::supersonic, 1.1, 0.42, 0.66, 57.7},
+                          {AeroRegime::supersonic, 1.38, 0.36, 0.82, 66.9}};
+  for (const Strip& s : strips) {
+    for (double sigma_deg : {12.9, 90.0, 244.3}) {
+      AeroCase c;
+      c.mach = s.mach;
+      c.reduced_frequency = s.k;
+      c.gap_chord = s.gap;
+      c.stagger_rad = s.stagger_deg * std::numbers::pi / 180.0;
+      c.ibpa_rad = sigma_deg * std::numbers::pi / 180.0;
+      const AeroCoefficients exact = study.aero->coefficients(s.regime, c);
+      const AeroCoefficients cheap = study.aero->coefficients(s.regime, c, Accuracy::screening);
+      const double scale = std::max(
+          {std::abs(exact.l_hh), std::abs(exact.l_ha), std::abs(exact.l_ah), std::abs(exact.l_aa)});
+      const double diff =
+          std::max({std::abs(exact.l_hh - cheap.l_hh), std::abs(exact.l_ha - cheap.l_ha),
+                    std::abs(exact.l_ah - cheap.l_ah), std::abs(exact.l_aa - cheap.l_aa)});
+      EXPECT_LT(diff, 2e-3 * scale) << "M " << s.mach << ", sigma " << sigma_deg;
+      EXPECT_LE(exact.error_estimate, 1e-6 * std::max(1.0, scale));
+      EXPECT_GT(cheap.error_estimate, exact.error_estimate)
+          << "the screening instance was not used";
+    }
+  }
 }
 
 double least_stable_mu(double reduced_velocity, double* frequency_ratio) {

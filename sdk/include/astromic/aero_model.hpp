@@ -62,6 +62,14 @@ struct PressureJump {
   std::vector<std::complex<double>> per_pitch;   ///< Delta p / (rho U^2 alpha)
 };
 
+/// Screening instance (SDK 0.3). Besides the configured instance the
+/// framework makes a second one of every aero plugin, used only to rank the
+/// modes before their frequency iteration (whose aerodynamics come from the
+/// configured instance): a plugin that declares a boolean parameter
+/// `screening` gets it set to true, and should then skip its error control
+/// (values to about 1e-4 of max |l| are plenty); otherwise a real parameter
+/// `tolerance` is raised to 1e-3. A plugin with neither is used as
+/// configured.
 class ASTROMIC_SDK_API AeroModel : public Plugin {
  public:
   ~AeroModel() override;

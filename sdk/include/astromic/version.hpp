@@ -1,13 +1,14 @@
 // astromic SDK version. Bump ASTROMIC_SDK_ABI_VERSION whenever a type that
 // crosses the host/plugin boundary changes layout or meaning; the loader
 // refuses plugins built against another ABI version. The minor version
-// counts additions to the contract (0.2: the parameter unit "path").
+// counts additions to the contract (0.2: the parameter unit "path"; 0.3:
+// the aero models' screening instance, see aero_model.hpp).
 #pragma once
 
 #define ASTROMIC_SDK_VERSION_MAJOR 0
-#define ASTROMIC_SDK_VERSION_MINOR 2
+#define ASTROMIC_SDK_VERSION_MINOR 3
 #define ASTROMIC_SDK_VERSION_PATCH 0
-#define ASTROMIC_SDK_VERSION_STRING "0.2.0"
+#define ASTROMIC_SDK_VERSION_STRING "0.3.0"
 #define ASTROMIC_SDK_ABI_VERSION 1
 
 #if defined(_WIN32)

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <numbers>
 
 #include "results/json.hpp"
@@ -59,10 +61,11 @@ std::vector<ParameterSpec> mode_settings_parameters() {
        0.0,
        1e6,
        {},
-       "0: all modes of interest; n > 0: the max(n, 4) least stable at omega0 are iterated, "
-       "then n at a time while a remaining one could still become the least stable (its mu_bar "
-       "at omega0 plus twice the largest change iteration made to an iterated mode reaches the "
-       "least stable iterated mu_bar); without frequency iteration, the n least stable"},
+       "0: every mode of interest is iterated; n > 0: the modes are first iterated with the aero "
+       "plugins' screening instances (n at a time, at least 4 first, while one could still become "
+       "the least stable; always those near an acoustic resonance), then only those that can be "
+       "the least stable again with the configured aerodynamics (docs/theory/assembly.md); "
+       "without frequency iteration, the n least stable"},
       {"frequency_window",
        ParameterType::real_array,
        "1",
@@ -122,6 +125,161 @@ double first_torsion_frequency(const model::Study& study, const OperatingPoint& 
   return modes.omega_rad_s[0];
 }
 
+namespace {
+
+// Iterates `modes` (in the caller's order, least stable first) in batches:
+// `first` modes, then `batch` at a time of those that could still become the
+// least stable: predicted mu_bar plus its own `margin`, plus twice the
+// largest |iterated - predicted| so far among modes with a finite margin,
+// plus `floor`, reaches the least stable iterated mu_bar. A mode with an
+// infinite margin is always iterated. `done_index` maps the iterated modes
+// back.
+std::vector<model::IteratedMode> iterate_in_batches(
+    const model::Study& study, const OperatingPoint& op, const CascadeModesResult& result,
+    const std::vector<CascadeEigenpair>& modes, const std::vector<double>& predicted,
+    const std::vector<double>& margin, std::size_t first, std::size_t batch, double floor,
+    const model::IterationSettings& iteration, std::vector<std::size_t>& done_index) {
+  std::vector<model::IteratedMode> iterated;
+  std::vector<std::size_t> remaining(modes.size());
+  for (std::size_t i = 0; i < modes.size(); ++i) remaining[i] = i;
+  double best = -1e300, shift = 0.0;
+  while (!remaining.empty()) {
+    const std::size_t size = iterated.empty() ? first : batch;
+    std::vector<std::size_t> group;
+    for (std::size_t i : remaining) {
+      if (group.size() >= size) break;
+      // The first batch estimates the shift: modes with a finite margin.
+      if (iterated.empty() ? margin[i] < 1e299
+                           : predicted[i] + margin[i] + 2.0 * shift + floor >= best)
+        group.push_back(i);
+    }
+    if (group.empty() && iterated.empty())
+      for (std::size_t i : remaining)
+        if (group.size() < size) group.push_back(i);
+    if (group.empty()) break;
+    std::vector<CascadeEigenpair> starts;
+    for (std::size_t i : group) {
+      starts.push_back(modes[i]);
+      remaining.erase(std::find(remaining.begin(), remaining.end(), i));
+    }
+    const auto done = model::iterate_frequencies(study, result.cascade, op, result.omega0_rad_s,
+                                                 starts, iteration);
+    for (std::size_t k = 0; k < done.size(); ++k) {
+      iterated.push_back(done[k]);
+      done_index.push_back(group[k]);
+      if (!done[k].converged) continue;
+      const double mu = summarize(done[k].pair, result.problem, result.cascade.blades).mu_bar;
+      best = std::max(best, mu);
+      // A mode iterated regardless (infinite margin) says nothing about how
+      // far the others' predictions may be off.
+      if (margin[group[k]] < 1e299) shift = std::max(shift, std::abs(mu - predicted[group[k]]));
+    }
+  }
+  return iterated;
+}
+
+double frequency_rad_s(const CascadeEigenpair& pair, double omega0) {
+  return root_of_gamma(pair.gamma).real() * omega0;  // sqrt(gamma) = nu_bar - i mu_bar
+}
+
+// least_stable_only = n, in two stages.
+//
+// 1. Screening: the modes are iterated with the screening aerodynamics
+//    (model::Accuracy) to a relative frequency tolerance of 1e-3 (mostly one
+//    solve), the max(n, 4) least stable at omega0 first, then n at a time
+//    while a remaining mode could still become the least stable: its mu_bar
+//    at omega0 plus twice the largest change the iteration made to any
+//    iterated mode reaches the least stable iterated mu_bar. (The iteration
+//    moves the modes of a mistuned cluster past each other; a fixed count of
+//    four missed the critical mode at some speeds. With a first batch of one
+//    or two it missed an outlier: tuned rotor, M_ax 0.3, 378.6 rad/s, omega0
+//    1391.1 rad/s, where the four least stable at omega0 moved by 1.1e-4 to
+//    3.9e-4 but the fourth, IBPA 51.4 deg, by 1.9e-3, from -1.5e-3 to
+//    +3.7e-4.)
+// 2. Exact: the screened modes are iterated again with the configured
+//    aerodynamics from their screened frequencies (one or two solves), two
+//    first, then n at a time while one could still become the least stable:
+//    its screened mu_bar plus its own margin (twice the change a last
+//    iteration step would make, by the secant through the solve at omega0),
+//    plus twice the largest screening error seen, plus 2e-5 (the scatter the
+//    iteration tolerance leaves), reaches the least stable exact one. Only
+//    the exact modes are returned.
+std::vector<model::IteratedMode> iterate_least_stable(const model::Study& study,
+                                                      const OperatingPoint& op,
+                                                      const CascadeModesResult& result,
+                                                      const std::vector<CascadeEigenpair>& chosen,
+                                                      const std::vector<double>& start_mu,
+                                                      const CascadeModesSettings& settings) {
+  constexpr std::size_t kFirstBatch = 4, kFirstExact = 2;
+  constexpr double kScreeningTolerance = 1e-3, kExactFloor = 2e-5;
+  // Within this many radians of a resonance the loads grow like the inverse
+  // square root of the distance (AG) or bend sharply (Smith).
+  constexpr double kResonanceRisk = 0.05;
+  const std::size_t batch = static_cast<std::size_t>(settings.least_stable_only);
+  const double omega0 = result.omega0_rad_s;
+  model::IterationSettings screening = settings.iteration;
+  screening.accuracy = model::Accuracy::screening;
+  screening.tolerance = std::max(screening.tolerance, kScreeningTolerance);
+  // A mode whose aero frequencies from omega0 to its own (and 0.5 % beyond)
+  // pass within kResonanceRisk of an acoustic resonance at some strip is
+  // screened whatever its mu_bar at omega0: its iteration can change mu_bar
+  // far more than the others' (tuned and 0.2 % damped rotor, M_ax 0.65,
+  // 349.6 rad/s: IBPA 90 deg from -5.3e-3 at omega0 to +1.6e-3).
+  std::vector<double> risk(chosen.size(), 0.0);
+  const int blades = static_cast<int>(result.cascade.blades.size());
+  const BladeMatrices& blade = result.cascade.blades.front();
+  for (std::size_t i = 0; i < chosen.size(); ++i) {
+    const EigenSummary s = summarize(chosen[i], result.problem, result.cascade.blades);
+    std::vector<int> phases = {s.ibpa_index};
+    if (result.cascade.symmetry != MistuningSymmetry::tuned && blades % 2 == 0)
+      phases.push_back((s.ibpa_index + blades / 2) % blades);
+    const double own = s.nu_bar * omega0;
+    const double lo = 0.995 * std::min(omega0, own), hi = 1.005 * std::max(omega0, own);
+    if (study.aero->resonance_margin_along(blade, op, blades, phases, lo, hi) < kResonanceRisk)
+      risk[i] = 1e300;
+  }
+  std::vector<std::size_t> index;
+  const auto screened =
+      iterate_in_batches(study, op, result, chosen, start_mu, risk, std::max(batch, kFirstBatch),
+                         batch, 0.0, screening, index);
+  // A mode whose screened iteration failed goes first, from its start at
+  // omega0, with an infinite margin.
+  struct Candidate {
+    CascadeEigenpair start;
+    double mu = 0.0, margin = 0.0;
+  };
+  std::vector<Candidate> candidates;
+  for (std::size_t k = 0; k < screened.size(); ++k) {
+    const std::size_t i = index[k];
+    if (!screened[k].converged) {
+      candidates.push_back({chosen[i], 1e300, 1e300});
+      continue;
+    }
+    const double mu = summarize(screened[k].pair, result.problem, result.cascade.blades).mu_bar;
+    const double w_aero = screened[k].omega_aero_rad_s;
+    const double w_mode = frequency_rad_s(screened[k].pair, omega0);
+    double step = std::abs(mu - start_mu[i]);  // no secant: the whole change
+    if (std::abs(w_aero - omega0) > 1e-6 * omega0)
+      step = std::abs((mu - start_mu[i]) * (w_mode - w_aero) / (w_aero - omega0));
+    candidates.push_back({screened[k].pair, mu, 2.0 * step});
+  }
+  std::stable_sort(
+      candidates.begin(), candidates.end(),
+      [](const Candidate& a, const Candidate& b) { return a.mu + a.margin > b.mu + b.margin; });
+  std::vector<CascadeEigenpair> starts;
+  std::vector<double> predicted, margin;
+  for (const Candidate& c : candidates) {
+    starts.push_back(c.start);
+    predicted.push_back(c.mu);
+    margin.push_back(c.margin);
+  }
+  std::vector<std::size_t> exact_index;
+  return iterate_in_batches(study, op, result, starts, predicted, margin, kFirstExact, batch,
+                            kExactFloor, settings.iteration, exact_index);
+}
+
+}  // namespace
+
 CascadeModesResult cascade_modes(const model::Study& study, const OperatingPoint& op,
                                  const CascadeModesSettings& settings) {
   CascadeModesResult result;
@@ -171,43 +329,7 @@ CascadeModesResult cascade_modes(const model::Study& study, const OperatingPoint
       iterated = model::iterate_frequencies(study, result.cascade, op, result.omega0_rad_s, chosen,
                                             settings.iteration);
     } else {
-      // The n least stable first, then n at a time while a remaining mode
-      // could still become the least stable: one is left out only when its
-      // mu_bar at omega0 plus twice the largest change the iteration made to
-      // any iterated mode stays below the least stable iterated mu_bar. (The
-      // iteration moves the modes of a mistuned cluster past each other; a
-      // fixed count of four missed the critical mode at some speeds.)
-      //
-      // The largest change is estimated from at least kFirstBatch modes: from
-      // one or two it missed an outlier. (Tuned rotor, M_ax 0.3, 378.6 rad/s,
-      // omega0 1391.1 rad/s: the four least stable at omega0 moved by
-      // 1.1e-4 to 3.9e-4, but the fourth, IBPA 51.4 deg, by 1.9e-3, from
-      // -1.5e-3 to +3.7e-4; with n = 1 or 2 the first three predicted that it
-      // could not overtake, and the search reported a stable mode instead.)
-      constexpr std::size_t kFirstBatch = 4;
-      const std::size_t batch = static_cast<std::size_t>(settings.least_stable_only);
-      double best = -1e300, shift = 0.0;
-      std::size_t next = 0;
-      while (next < chosen.size()) {
-        std::vector<CascadeEigenpair> group;
-        const std::size_t size = iterated.empty() ? std::max(batch, kFirstBatch) : batch;
-        while (next < chosen.size() && group.size() < size &&
-               (iterated.empty() || start_mu[next] + 2.0 * shift >= best)) {
-          group.push_back(chosen[next++]);
-        }
-        if (group.empty()) break;
-        const std::size_t first = iterated.size();
-        const auto done = model::iterate_frequencies(study, result.cascade, op, result.omega0_rad_s,
-                                                     group, settings.iteration);
-        iterated.insert(iterated.end(), done.begin(), done.end());
-        for (std::size_t i = first; i < iterated.size(); ++i) {
-          if (!iterated[i].converged) continue;
-          const double mu =
-              summarize(iterated[i].pair, result.problem, result.cascade.blades).mu_bar;
-          best = std::max(best, mu);
-          shift = std::max(shift, std::abs(mu - start_mu[i]));
-        }
-      }
+      iterated = iterate_least_stable(study, op, result, chosen, start_mu, settings);
     }
     std::string failures;
     for (const auto& m : iterated) {

@@ -50,6 +50,44 @@ AeroCoefficients AeroMatrixBuilder::coefficients(AeroRegime regime, const AeroCa
   return result;
 }
 
+double AeroMatrixBuilder::resonance_margin_along(const BladeMatrices& blade,
+                                                 const OperatingPoint& op, int blade_count,
+                                                 const std::vector<int>& phases,
+                                                 double omega_lo_rad_s,
+                                                 double omega_hi_rad_s) const {
+  // A resonant phase sigma_m = sigma_r + 2 pi m moves about in proportion to
+  // the frequency; 4 pi bounds |sigma_m| of the resonances that matter, so
+  // samples 0.01 / (4 pi) apart in relative frequency let none move more
+  // than 0.01 rad between two.
+  constexpr double kStep = 0.01 / (4.0 * std::numbers::pi);
+  const double span = std::abs(omega_hi_rad_s - omega_lo_rad_s) / std::abs(omega_lo_rad_s);
+  const int samples = 2 + static_cast<int>(std::ceil(span / kStep));
+  double margin = 1e300;
+  for (const StripStation& s : blade.strips) {
+    const StripFlow flow = strip_flow(s, op);
+    if (!(flow.chordwise_velocity_m_s > 0.0)) continue;
+    const TheoryChoice theory = choose_theory(flow.chordwise_mach, models_.rule);
+    const AeroModel* model =
+        theory.regime == AeroRegime::subsonic ? models_.subsonic.get() : models_.supersonic.get();
+    if (!model) continue;
+    AeroCase c;
+    c.mach = theory.mach_used;
+    c.gap_chord = s.gap_chord;
+    c.stagger_rad = s.stagger_rad;
+    c.pivot = s.pivot;
+    for (int q = 0; q < samples; ++q) {
+      const double omega =
+          omega_lo_rad_s + (omega_hi_rad_s - omega_lo_rad_s) * q / std::max(1, samples - 1);
+      c.reduced_frequency = omega * s.semichord_m / flow.chordwise_velocity_m_s;
+      for (int r : phases) {
+        c.ibpa_rad = 2.0 * std::numbers::pi * r / blade_count;
+        margin = std::min(margin, model->resonance_margin(c));
+      }
+    }
+  }
+  return margin;
+}
+
 std::vector<Eigen::MatrixXcd> AeroMatrixBuilder::build(
     const BladeMatrices& blade, const OperatingPoint& op, int blade_count, double omega_rad_s,
     std::vector<StripAeroReport>* report, const std::vector<int>* phases, Accuracy accuracy) const {
@@ -154,10 +192,13 @@ std::vector<Eigen::MatrixXcd> AeroMatrixBuilder::build(
       line.rule = setup[j].theory.rule;
       AeroStatus worst = AeroStatus::ok;
       double margin = 1e300;
+      line.resonance_margin_by_phase.assign(static_cast<std::size_t>(blade_count), 1e300);
       for (std::size_t p = 0; p < phase_count; ++p) {
         const AeroCoefficients& c = coefficients_table[j * phase_count + p];
         if (static_cast<int>(c.status) > static_cast<int>(worst)) worst = c.status;
         margin = std::min(margin, c.resonance_margin);
+        line.resonance_margin_by_phase[static_cast<std::size_t>(phase_list[p])] =
+            c.resonance_margin;
       }
       line.worst_status = to_string(worst);
       line.min_resonance_margin = margin;

@@ -50,6 +50,8 @@ struct StripAeroReport {
   std::string rule;
   std::string worst_status;  ///< over all phase angles
   double min_resonance_margin = 0.0;
+  /// Per phase index r (1e300 for phases not computed).
+  std::vector<double> resonance_margin_by_phase;
 };
 
 class AeroMatrixBuilder {
@@ -64,6 +66,13 @@ class AeroMatrixBuilder {
                                       std::vector<StripAeroReport>* report = nullptr,
                                       const std::vector<int>* phases = nullptr,
                                       Accuracy accuracy = Accuracy::exact) const;
+
+  /// Smallest resonance margin (AeroModel::resonance_margin) over the strips
+  /// and `phases` for aero frequencies from omega_lo to omega_hi, sampled so
+  /// that a resonance moving through cannot hide between two samples.
+  double resonance_margin_along(const BladeMatrices& blade, const OperatingPoint& op,
+                                int blade_count, const std::vector<int>& phases,
+                                double omega_lo_rad_s, double omega_hi_rad_s) const;
 
   /// Coefficients of one case through the cache (thread-safe).
   AeroCoefficients coefficients(AeroRegime regime, const AeroCase& c,

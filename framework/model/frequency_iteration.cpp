@@ -69,8 +69,8 @@ IteratedMode iterate_one(const Study& study, const AssembledCascade& cascade,
   bool have_last = false, secant_step = false;
   Eigen::VectorXcd previous = start.blade_coordinates;
   for (int it = 1; it <= settings.max_iterations; ++it) {
-    const auto pairs =
-        solve_cascade(study, cascade, op, omega0, omega_aero, nullptr, phases ? &*phases : nullptr);
+    const auto pairs = solve_cascade(study, cascade, op, omega0, omega_aero, nullptr,
+                                     phases ? &*phases : nullptr, nullptr, settings.accuracy);
     double best_mac = -1.0;
     std::size_t best = 0;
     for (std::size_t j = 0; j < pairs.size(); ++j) {

@@ -14,6 +14,7 @@ namespace astromic::model {
 struct IterationSettings {
   double tolerance = 1e-6;  ///< relative change of the frequency
   int max_iterations = 30;
+  Accuracy accuracy = Accuracy::exact;  ///< of the aerodynamics the iteration evaluates
 };
 
 struct IteratedMode {

@@ -25,6 +25,10 @@ class AdamczykGoldsteinModel final : public astromic::AeroModel {
     return cascade_.pressure_jump(c, points);
   }
 
+  double resonance_margin(const astromic::AeroCase& c) const override {
+    return astromic::supersonic::SupersonicCascade::resonance_margin(c);
+  }
+
  private:
   astromic::supersonic::SupersonicCascade cascade_;
 };

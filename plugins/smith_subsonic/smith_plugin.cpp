@@ -20,6 +20,10 @@ class SmithSubsonicModel final : public AeroModel {
     return cascade_.pressure_jump(c, points);
   }
 
+  double resonance_margin(const AeroCase& c) const override {
+    return SmithCascade::resonance_margin_rad(c);
+  }
+
  private:
   SmithCascade cascade_;
 };

@@ -25,6 +25,8 @@ class TheodorsenAero final : public AeroModel {
  public:
   std::string check(const AeroCase& c) const override;
   AeroCoefficients coefficients(const AeroCase& c) const override;
+  /// Incompressible: no acoustic resonance anywhere.
+  double resonance_margin(const AeroCase& /*c*/) const override { return 1e300; }
 };
 
 const PluginEntry& theodorsen_aero_entry();

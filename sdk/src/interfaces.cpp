@@ -14,6 +14,8 @@ PressureJump AeroModel::pressure_jump(const AeroCase& /*c*/, int /*points*/) con
   throw DomainError("this aero model does not provide the chordwise pressure jump");
 }
 
+double AeroModel::resonance_margin(const AeroCase& /*c*/) const { return 0.0; }
+
 const char* to_string(PluginKind kind) {
   switch (kind) {
     case PluginKind::structural_model:

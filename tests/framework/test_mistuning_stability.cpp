@@ -105,65 +105,72 @@ TEST(Mistuning, SolversAgreeThroughTheFramework) {
 
 }  // namespace
 
-// least_stable_only = n iterates the n least stable modes (at omega0) and
-// then more while one could still overtake. On the alternately mistuned
-// paper rotor at axial Mach 0.55 and 450 rad/s the frequency iteration moves
-// the torsion cluster's modes past each other: the least stable after
-// iteration (IBPA 218.6 deg, mu_bar -0.00246) is not among the four least
-// stable at omega0, and a fixed count of four reported IBPA 38.6 deg with
-// -0.00323 (so the boundary search at M 0.55 went to another root). The
-// result must be the one found by iterating all 28 torsion modes.
-TEST(Mistuning, LeastStableOnlyFindsTheLeastStableOfAllModes) {
+// The least stable mode found with least_stable_only = n (and, if given,
+// iteration tolerance tol) against the one found by iterating every mode of
+// interest with the configured aerodynamics; the same mode, to within what
+// the iteration tolerance leaves (the two iterations start from different
+// frequencies): 2e-5 in mu_bar is the scatter that least_stable_only allows.
+struct LeastStablePair {
+  analyses::EigenSummary some, all;
+};
+LeastStablePair least_stable_against_all_modes(const std::string& config, double speed_rad_s,
+                                               double axial_mach, int n, double tol = 0.0) {
   model::StudyOptions options;
   options.scan_plugin_directories = false;
   options.builtins = plugins::builtin_plugin_entries();
   const model::Study study =
-      model::load_study(std::string(ASTROMIC_SOURCE_DIR) +
-                            "/configs/nasa_fan/flutter_boundary_alternate_mistuned.toml",
-                        options, analyses::analysis_definitions());
+      model::load_study(std::string(ASTROMIC_SOURCE_DIR) + "/configs/nasa_fan/" + config, options,
+                        analyses::analysis_definitions());
   OperatingPoint op = study.operating_point.value_or(OperatingPoint{});
-  op.rotor_speed_rad_s = 450.0;
-  op.axial_mach = 0.55;
+  op.rotor_speed_rad_s = speed_rad_s;
+  op.axial_mach = axial_mach;
   analyses::CascadeModesSettings settings = analyses::read_mode_settings(study.analysis_parameters);
-  ASSERT_EQ(settings.least_stable_only, 4);
+  if (tol > 0.0) settings.iteration.tolerance = tol;
+  settings.least_stable_only = n;
   const auto some = analyses::cascade_modes(study, op, settings);
   settings.least_stable_only = 0;
   const auto all = analyses::cascade_modes(study, op, settings);
-  const auto& a = all.modes.at(all.least_stable).summary;
-  const auto& s = some.modes.at(some.least_stable).summary;
-  std::cout << "least stable: mu_bar " << a.mu_bar << " at IBPA " << a.ibpa_deg << " deg, "
-            << a.frequency_hz << " Hz; " << some.modes.size() << " of " << all.modes.size()
-            << " modes iterated\n";
-  EXPECT_NEAR(s.mu_bar, a.mu_bar, 1e-9);
-  EXPECT_NEAR(s.frequency_hz, a.frequency_hz, 1e-6);
+  const LeastStablePair out{some.modes.at(some.least_stable).summary,
+                            all.modes.at(all.least_stable).summary};
+  std::cout << config << ": least stable mu_bar " << out.all.mu_bar << " at IBPA "
+            << out.all.ibpa_deg << " deg, " << out.all.frequency_hz << " Hz; " << some.modes.size()
+            << " of " << all.modes.size() << " modes iterated exactly\n";
+  EXPECT_EQ(out.some.ibpa_index, out.all.ibpa_index);
+  EXPECT_NEAR(out.some.mu_bar, out.all.mu_bar, 2e-5);
+  EXPECT_NEAR(out.some.frequency_hz, out.all.frequency_hz,
+              2.0 * settings.iteration.tolerance * out.all.frequency_hz);
   EXPECT_LT(some.modes.size(), all.modes.size()) << "nothing was left out";
+  return out;
 }
 
-// The same for a tuned rotor with one mode per batch: the first batch still
-// holds four modes. At M_ax 0.3, 378.6 rad/s the least stable mode (IBPA
-// 51.4 deg, mu_bar about +3.7e-4) is the fourth at omega0 and changes by
-// 1.9e-3 in its iteration, five times more than the three above it; an
-// estimate from those three alone leaves it out.
+// On the alternately mistuned paper rotor at axial Mach 0.55 and 450 rad/s
+// the frequency iteration moves the torsion cluster's modes past each other:
+// the least stable after iteration (IBPA 218.6 deg, mu_bar -0.00246) is not
+// among the four least stable at omega0, and a fixed count of four reported
+// IBPA 38.6 deg with -0.00323 (so the boundary search at M 0.55 went to
+// another root).
+TEST(Mistuning, LeastStableOnlyFindsTheLeastStableOfAllModes) {
+  least_stable_against_all_modes("flutter_boundary_alternate_mistuned.toml", 450.0, 0.55, 4);
+}
+
+// A tuned rotor with one mode per batch: the first batch still holds four
+// modes. At M_ax 0.3, 378.6 rad/s the least stable mode (IBPA 51.4 deg,
+// mu_bar about +3.7e-4) is the fourth at omega0 and changes by 1.9e-3 in its
+// iteration, five times more than the three above it; an estimate from
+// those three alone leaves it out.
 TEST(Mistuning, LeastStableOnlyWithOneModePerBatchFindsTheOutlier) {
-  model::StudyOptions options;
-  options.scan_plugin_directories = false;
-  options.builtins = plugins::builtin_plugin_entries();
-  const model::Study study = model::load_study(
-      std::string(ASTROMIC_SOURCE_DIR) + "/configs/nasa_fan/tuned_design_point.toml", options,
-      analyses::analysis_definitions());
-  OperatingPoint op = study.operating_point.value_or(OperatingPoint{});
-  op.rotor_speed_rad_s = 378.6;
-  op.axial_mach = 0.3;
-  analyses::CascadeModesSettings settings = analyses::read_mode_settings(study.analysis_parameters);
-  settings.least_stable_only = 1;
-  const auto some = analyses::cascade_modes(study, op, settings);
-  settings.least_stable_only = 0;
-  const auto all = analyses::cascade_modes(study, op, settings);
-  const auto& a = all.modes.at(all.least_stable).summary;
-  const auto& s = some.modes.at(some.least_stable).summary;
-  std::cout << "least stable: mu_bar " << a.mu_bar << " at IBPA " << a.ibpa_deg << " deg; "
-            << some.modes.size() << " of " << all.modes.size() << " modes iterated\n";
-  EXPECT_NEAR(s.mu_bar, a.mu_bar, 1e-9);
-  EXPECT_NEAR(s.ibpa_deg, a.ibpa_deg, 1e-9);
-  EXPECT_LT(some.modes.size(), all.modes.size()) << "nothing was left out";
+  least_stable_against_all_modes("tuned_design_point.toml", 378.6, 0.3, 1);
+}
+
+// A mode whose own frequency brings an acoustic resonance onto its phase:
+// tuned rotor with torsional damping 0.002, M_ax 0.65, 349.6 rad/s. IBPA
+// 90 deg is the fifth least stable at omega0 (mu_bar -5.3e-3) and the least
+// stable after iteration (+1.6e-3, a narrow peak in rotor speed); the changes
+// of the modes ahead of it say it cannot overtake. It is screened because a
+// resonance passes within 0.05 rad of its phase on the way. (mu_bar is steep
+// in frequency here: iteration tolerance 1e-6.)
+TEST(Mistuning, LeastStableOnlyScreensModesNearAnAcousticResonance) {
+  const auto r =
+      least_stable_against_all_modes("flutter_boundary_tuned_damped.toml", 349.6, 0.65, 4, 1e-6);
+  EXPECT_GT(r.all.mu_bar, 0.0);
 }

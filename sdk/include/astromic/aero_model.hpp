@@ -86,6 +86,12 @@ class ASTROMIC_SDK_API AeroModel : public Plugin {
 
   /// Optional; the default throws DomainError("not provided").
   virtual PressureJump pressure_jump(const AeroCase& c, int points) const;
+
+  /// Optional (SDK 0.3): the case's AeroCoefficients::resonance_margin
+  /// without computing the loads (a closed form for the built-in plugins),
+  /// so that the framework can see where a frequency iteration may meet an
+  /// acoustic resonance. The default returns 0 ("may be resonant").
+  virtual double resonance_margin(const AeroCase& c) const;
 };
 
 }  // namespace astromic

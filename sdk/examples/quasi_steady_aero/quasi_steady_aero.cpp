@@ -56,6 +56,9 @@ class QuasiSteadyAero final : public astromic::AeroModel {
     return out;
   }
 
+  // Optional (SDK 0.3): a quasi-steady strip has no acoustic resonance.
+  double resonance_margin(const astromic::AeroCase& /*c*/) const override { return 1e300; }
+
  private:
   bool apparent_mass_;
 };

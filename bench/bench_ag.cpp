@@ -41,6 +41,33 @@ void BM_EvaluateConvergedNewStrip(benchmark::State& state) {
 }
 BENCHMARK(BM_EvaluateConvergedNewStrip)->Unit(benchmark::kMillisecond);
 
+// New strips of the transonic rule's M = 1.1 strip of the paper's blade
+// (span 0.41: s/c 0.66, stagger 57.7 deg, k 0.42), converged and with the
+// screening instance (first rung only) that ranks modes.
+void new_strips_at_mach_1_1(benchmark::State& state, bool screening) {
+  astromic::supersonic::Options options;
+  options.screening = screening;
+  const astromic::supersonic::SupersonicCascade model(options);
+  astromic::AeroCase c;
+  c.mach = 1.1;
+  c.gap_chord = 0.66;
+  c.stagger_rad = 57.73 * M_PI / 180.0;
+  c.ibpa_rad = M_PI / 2.0;
+  int i = 0;
+  for (auto _ : state) {
+    c.reduced_frequency = 0.42 * (1.0 + 1e-6 * (++i));
+    benchmark::DoNotOptimize(model.evaluate(c));
+  }
+}
+void BM_TransonicRuleStripNewStrip(benchmark::State& state) {
+  new_strips_at_mach_1_1(state, false);
+}
+BENCHMARK(BM_TransonicRuleStripNewStrip)->Unit(benchmark::kMillisecond);
+void BM_TransonicRuleStripNewStripScreening(benchmark::State& state) {
+  new_strips_at_mach_1_1(state, true);
+}
+BENCHMARK(BM_TransonicRuleStripNewStripScreening)->Unit(benchmark::kMillisecond);
+
 // The paper's five supersonic design-point strips x 28 phases (the first,
 // M_eff 1.01, at M 1.1 by the transonic rule), as the framework asks for them.
 void BM_DesignPointSupersonicStrips(benchmark::State& state) {

@@ -178,10 +178,6 @@ std::vector<model::IteratedMode> iterate_in_batches(
   return iterated;
 }
 
-double frequency_rad_s(const CascadeEigenpair& pair, double omega0) {
-  return root_of_gamma(pair.gamma).real() * omega0;  // sqrt(gamma) = nu_bar - i mu_bar
-}
-
 // least_stable_only = n, in two stages.
 //
 // 1. Screening: the modes are iterated with the screening aerodynamics
@@ -257,7 +253,7 @@ std::vector<model::IteratedMode> iterate_least_stable(const model::Study& study,
     }
     const double mu = summarize(screened[k].pair, result.problem, result.cascade.blades).mu_bar;
     const double w_aero = screened[k].omega_aero_rad_s;
-    const double w_mode = frequency_rad_s(screened[k].pair, omega0);
+    const double w_mode = model::mode_frequency_rad_s(screened[k].pair, omega0);
     double step = std::abs(mu - start_mu[i]);  // no secant: the whole change
     if (std::abs(w_aero - omega0) > 1e-6 * omega0)
       step = std::abs((mu - start_mu[i]) * (w_mode - w_aero) / (w_aero - omega0));

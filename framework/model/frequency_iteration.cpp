@@ -23,13 +23,13 @@ std::vector<CascadeEigenpair> solve_cascade(const Study& study, const AssembledC
   return pairs;
 }
 
-namespace {
-
-double frequency_of(const CascadeEigenpair& pair, double omega0) {
+double mode_frequency_rad_s(const CascadeEigenpair& pair, double omega0_rad_s) {
   std::complex<double> root = std::sqrt(pair.gamma);
   if (root.real() < 0) root = -root;
-  return root.real() * omega0;
+  return root.real() * omega0_rad_s;
 }
+
+namespace {
 
 // Phases a mode needs: its own for a tuned cascade, its pair for alternate
 // mistuning, all of them otherwise (nullopt).
@@ -64,7 +64,7 @@ IteratedMode iterate_one(const Study& study, const AssembledCascade& cascade,
   // strong (low mass ratio); secant steps on g(w) - w converge in a few
   // solves. A secant step that loses the mode (low eigenvector correlation)
   // is undone and replaced by the substitution step.
-  double omega_aero = frequency_of(start, omega0);
+  double omega_aero = mode_frequency_rad_s(start, omega0);
   double last_omega = 0.0, last_residual = 0.0, fallback = 0.0;
   bool have_last = false, secant_step = false;
   Eigen::VectorXcd previous = start.blade_coordinates;
@@ -91,7 +91,7 @@ IteratedMode iterate_one(const Study& study, const AssembledCascade& cascade,
     mode.correlation = best_mac;
     mode.omega_aero_rad_s = omega_aero;
     previous = mode.pair.blade_coordinates;
-    const double omega_new = frequency_of(mode.pair, omega0);
+    const double omega_new = mode_frequency_rad_s(mode.pair, omega0);
     const double residual = omega_new - omega_aero;
     if (std::abs(residual) <= settings.tolerance * std::abs(omega_aero)) {
       mode.converged = true;

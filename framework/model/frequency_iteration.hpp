@@ -25,6 +25,9 @@ struct IteratedMode {
   double correlation = 1.0;  ///< MAC between the last two iterates
 };
 
+/// A mode's frequency omega = nu_bar omega0 (nu_bar = Re sqrt(gamma) >= 0).
+double mode_frequency_rad_s(const CascadeEigenpair& pair, double omega0_rad_s);
+
 /// All eigenpairs at one aero frequency (phases: see AeroMatrixBuilder::build).
 std::vector<CascadeEigenpair> solve_cascade(const Study& study, const AssembledCascade& cascade,
                                             const OperatingPoint& op, double omega0_rad_s,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <type_traits>
 
 #include "results/json.hpp"
 #include "results/results_writer.hpp"
@@ -183,7 +184,10 @@ std::vector<model::IteratedMode> iterate_in_batches(
 //    solve), the max(n, 4) least stable at omega0 first, then n at a time
 //    while a remaining mode could still become the least stable: its mu_bar
 //    at omega0 plus twice the largest change the iteration made to any
-//    iterated mode reaches the least stable iterated mu_bar. (The iteration
+//    iterated mode reaches the least stable iterated mu_bar. A mode whose
+//    path passes near an acoustic resonance is first probed (only its
+//    risky strips follow its frequency) and screened in full when the probe
+//    leaves it within that reach. (The iteration
 //    moves the modes of a mistuned cluster past each other; a fixed count of
 //    four missed the critical mode at some speeds. With a first batch of one
 //    or two it missed an outlier: tuned rotor, M_ax 0.3, 378.6 rad/s, omega0
@@ -220,6 +224,7 @@ std::vector<model::IteratedMode> iterate_least_stable(const model::Study& study,
   // far more than the others' (tuned and 0.2 % damped rotor, M_ax 0.65,
   // 349.6 rad/s: IBPA 90 deg from -5.3e-3 at omega0 to +1.6e-3).
   std::vector<double> risk(chosen.size(), 0.0);
+  std::vector<std::vector<char>> risky_strips(chosen.size());
   const int blades = static_cast<int>(result.cascade.blades.size());
   const BladeMatrices& blade = result.cascade.blades.front();
   for (std::size_t i = 0; i < chosen.size(); ++i) {
@@ -229,33 +234,91 @@ std::vector<model::IteratedMode> iterate_least_stable(const model::Study& study,
       phases.push_back((s.ibpa_index + blades / 2) % blades);
     const double own = s.nu_bar * omega0;
     const double lo = 0.995 * std::min(omega0, own), hi = 1.005 * std::max(omega0, own);
-    if (study.aero->resonance_margin_along(blade, op, blades, phases, lo, hi) < kResonanceRisk)
+    std::vector<double> by_strip;
+    if (study.aero->resonance_margin_along(blade, op, blades, phases, lo, hi, &by_strip,
+                                           kResonanceRisk) < kResonanceRisk) {
       risk[i] = 1e300;
+      for (double m : by_strip) risky_strips[i].push_back(m < kResonanceRisk ? 1 : 0);
+    }
   }
-  std::vector<std::size_t> index;
-  const auto screened =
-      iterate_in_batches(study, op, result, chosen, start_mu, risk, std::max(batch, kFirstBatch),
-                         batch, 0.0, screening, index);
-  // A mode whose screened iteration failed goes first, from its start at
-  // omega0, with an infinite margin.
+  std::vector<std::size_t> calm, risky;
+  for (std::size_t i = 0; i < chosen.size(); ++i) (risk[i] > 1e299 ? risky : calm).push_back(i);
+  auto subset = [](const auto& all, const std::vector<std::size_t>& which) {
+    std::decay_t<decltype(all)> out;
+    for (std::size_t i : which) out.push_back(all[i]);
+    return out;
+  };
   struct Candidate {
     CascadeEigenpair start;
     double mu = 0.0, margin = 0.0;
   };
   std::vector<Candidate> candidates;
-  for (std::size_t k = 0; k < screened.size(); ++k) {
-    const std::size_t i = index[k];
-    if (!screened[k].converged) {
-      candidates.push_back({chosen[i], 1e300, 1e300});
-      continue;
+  // A mode whose screened iteration failed goes first, from its start at
+  // omega0, with an infinite margin.
+  auto add_candidates = [&](const std::vector<model::IteratedMode>& done,
+                            const std::vector<std::size_t>& chosen_index) {
+    for (std::size_t k = 0; k < done.size(); ++k) {
+      const std::size_t i = chosen_index[k];
+      if (!done[k].converged) {
+        candidates.push_back({chosen[i], 1e300, 1e300});
+        continue;
+      }
+      const double mu = summarize(done[k].pair, result.problem, result.cascade.blades).mu_bar;
+      const double w_aero = done[k].omega_aero_rad_s;
+      const double w_mode = model::mode_frequency_rad_s(done[k].pair, omega0);
+      double step = std::abs(mu - start_mu[i]);  // no secant: the whole change
+      if (std::abs(w_aero - omega0) > 1e-6 * omega0)
+        step = std::abs((mu - start_mu[i]) * (w_mode - w_aero) / (w_aero - omega0));
+      candidates.push_back({done[k].pair, mu, 2.0 * step});
     }
-    const double mu = summarize(screened[k].pair, result.problem, result.cascade.blades).mu_bar;
-    const double w_aero = screened[k].omega_aero_rad_s;
-    const double w_mode = model::mode_frequency_rad_s(screened[k].pair, omega0);
-    double step = std::abs(mu - start_mu[i]);  // no secant: the whole change
-    if (std::abs(w_aero - omega0) > 1e-6 * omega0)
-      step = std::abs((mu - start_mu[i]) * (w_mode - w_aero) / (w_aero - omega0));
-    candidates.push_back({screened[k].pair, mu, 2.0 * step});
+  };
+  if (calm.size() >= kFirstBatch) {
+    // The calm modes are screened in batches. The modes at risk are probed:
+    // iterated with only their risky strips' aerodynamics following the
+    // frequency (the others stay at omega0), which catches what a resonance
+    // does to them at a fraction of the cost (mostly one or two strips of
+    // eight). What the probe leaves out, the smooth change of the other
+    // strips, is bounded like a calm mode's, by twice the largest change the
+    // screening made to any calm mode; a probed mode within that of the
+    // least stable screened one is screened in full, from the probe.
+    std::vector<std::size_t> batch_index;
+    const std::vector<double> calm_mu = subset(start_mu, calm);
+    const auto screened = iterate_in_batches(
+        study, op, result, subset(chosen, calm), calm_mu, std::vector<double>(calm.size(), 0.0),
+        std::max(batch, kFirstBatch), batch, 0.0, screening, batch_index);
+    std::vector<std::size_t> screened_index;
+    double calm_shift = 0.0, best = -1e300;
+    for (std::size_t k = 0; k < screened.size(); ++k) {
+      screened_index.push_back(calm[batch_index[k]]);
+      if (!screened[k].converged) continue;
+      const double mu = summarize(screened[k].pair, result.problem, result.cascade.blades).mu_bar;
+      calm_shift = std::max(calm_shift, std::abs(mu - calm_mu[batch_index[k]]));
+      best = std::max(best, mu);
+    }
+    add_candidates(screened, screened_index);
+    const std::vector<std::vector<char>> live = subset(risky_strips, risky);
+    const auto probed = model::iterate_frequencies(study, result.cascade, op, omega0,
+                                                   subset(chosen, risky), screening, &live);
+    std::vector<CascadeEigenpair> rescreen;
+    std::vector<std::size_t> rescreen_index;
+    for (std::size_t k = 0; k < probed.size(); ++k) {
+      const bool failed = !probed[k].converged;
+      if (failed || summarize(probed[k].pair, result.problem, result.cascade.blades).mu_bar +
+                            2.0 * calm_shift >=
+                        best) {
+        rescreen.push_back(failed ? chosen[risky[k]] : probed[k].pair);
+        rescreen_index.push_back(risky[k]);
+      }
+    }
+    add_candidates(
+        model::iterate_frequencies(study, result.cascade, op, omega0, rescreen, screening),
+        rescreen_index);
+  } else {
+    std::vector<std::size_t> index;
+    const auto screened =
+        iterate_in_batches(study, op, result, chosen, start_mu, risk, std::max(batch, kFirstBatch),
+                           batch, 0.0, screening, index);
+    add_candidates(screened, index);
   }
   std::stable_sort(
       candidates.begin(), candidates.end(),

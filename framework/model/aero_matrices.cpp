@@ -53,17 +53,23 @@ AeroCoefficients AeroMatrixBuilder::coefficients(AeroRegime regime, const AeroCa
 double AeroMatrixBuilder::resonance_margin_along(const BladeMatrices& blade,
                                                  const OperatingPoint& op, int blade_count,
                                                  const std::vector<int>& phases,
-                                                 double omega_lo_rad_s,
-                                                 double omega_hi_rad_s) const {
+                                                 double omega_lo_rad_s, double omega_hi_rad_s,
+                                                 std::vector<double>* by_strip,
+                                                 double floor_rad) const {
   // A resonant phase sigma_m = sigma_r + 2 pi m moves about in proportion to
-  // the frequency; 4 pi bounds |sigma_m| of the resonances that matter, so
-  // samples 0.01 / (4 pi) apart in relative frequency let none move more
-  // than 0.01 rad between two.
-  constexpr double kStep = 0.01 / (4.0 * std::numbers::pi);
-  const double span = std::abs(omega_hi_rad_s - omega_lo_rad_s) / std::abs(omega_lo_rad_s);
-  const int samples = 2 + static_cast<int>(std::ceil(span / kStep));
+  // the frequency; 4 pi bounds |sigma_m| of the resonances that matter, so a
+  // margin changes by at most 4 pi per unit relative frequency. Samples
+  // 0.01 / (4 pi) apart let no resonance move more than 0.01 rad between
+  // two; where the margin m exceeds floor_rad, the next (m - floor_rad) /
+  // (4 pi) cannot bring it below floor_rad and are skipped.
+  constexpr double kRate = 4.0 * std::numbers::pi;
+  constexpr double kStep = 0.01 / kRate;
+  const double lo = std::min(omega_lo_rad_s, omega_hi_rad_s);
+  const double hi = std::max(omega_lo_rad_s, omega_hi_rad_s);
   double margin = 1e300;
-  for (const StripStation& s : blade.strips) {
+  if (by_strip) by_strip->assign(blade.strips.size(), 1e300);
+  for (std::size_t j = 0; j < blade.strips.size(); ++j) {
+    const StripStation& s = blade.strips[j];
     const StripFlow flow = strip_flow(s, op);
     if (!(flow.chordwise_velocity_m_s > 0.0)) continue;
     const TheoryChoice theory = choose_theory(flow.chordwise_mach, models_.rule);
@@ -75,14 +81,18 @@ double AeroMatrixBuilder::resonance_margin_along(const BladeMatrices& blade,
     c.gap_chord = s.gap_chord;
     c.stagger_rad = s.stagger_rad;
     c.pivot = s.pivot;
-    for (int q = 0; q < samples; ++q) {
-      const double omega =
-          omega_lo_rad_s + (omega_hi_rad_s - omega_lo_rad_s) * q / std::max(1, samples - 1);
+    for (double omega = lo;;) {
       c.reduced_frequency = omega * s.semichord_m / flow.chordwise_velocity_m_s;
+      double here = 1e300;
       for (int r : phases) {
         c.ibpa_rad = 2.0 * std::numbers::pi * r / blade_count;
-        margin = std::min(margin, model->resonance_margin(c));
+        here = std::min(here, model->resonance_margin(c));
       }
+      margin = std::min(margin, here);
+      if (by_strip) (*by_strip)[j] = std::min((*by_strip)[j], here);
+      if (omega >= hi) break;
+      const double skip = here > floor_rad ? std::min((here - floor_rad) / kRate, 1.0) : 0.0;
+      omega = std::min(hi, omega * (1.0 + std::max(kStep, skip)));
     }
   }
   return margin;
@@ -90,7 +100,8 @@ double AeroMatrixBuilder::resonance_margin_along(const BladeMatrices& blade,
 
 std::vector<Eigen::MatrixXcd> AeroMatrixBuilder::build(
     const BladeMatrices& blade, const OperatingPoint& op, int blade_count, double omega_rad_s,
-    std::vector<StripAeroReport>* report, const std::vector<int>* phases, Accuracy accuracy) const {
+    std::vector<StripAeroReport>* report, const std::vector<int>* phases, Accuracy accuracy,
+    const std::vector<double>* strip_omega_rad_s) const {
   const Eigen::Index n = blade.mass.rows();
   const std::size_t strips = blade.strips.size();
   struct StripSetup {
@@ -98,6 +109,8 @@ std::vector<Eigen::MatrixXcd> AeroMatrixBuilder::build(
     StripFlow flow;
     double k = 0.0;
   };
+  if (strip_omega_rad_s && strip_omega_rad_s->size() != strips)
+    throw DomainError("internal: one aero frequency per strip expected");
   std::vector<StripSetup> setup(strips);
   for (std::size_t j = 0; j < strips; ++j) {
     const StripStation& s = blade.strips[j];
@@ -107,7 +120,8 @@ std::vector<Eigen::MatrixXcd> AeroMatrixBuilder::build(
                         " has no chordwise flow (rotor speed and axial Mach both zero?)");
     }
     setup[j].theory = choose_theory(setup[j].flow.chordwise_mach, models_.rule);
-    setup[j].k = omega_rad_s * s.semichord_m / setup[j].flow.chordwise_velocity_m_s;
+    const double omega = strip_omega_rad_s ? (*strip_omega_rad_s)[j] : omega_rad_s;
+    setup[j].k = omega * s.semichord_m / setup[j].flow.chordwise_velocity_m_s;
   }
 
   // Coefficients for every (strip, phase): independent, so spread over threads;

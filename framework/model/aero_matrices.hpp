@@ -60,19 +60,27 @@ class AeroMatrixBuilder {
 
   /// N matrices (phase index r = 0..N-1) at frequency omega_rad_s. With
   /// `phases`, only those indices are computed (the others are zero): a
-  /// tuned mode needs only its own phase.
+  /// tuned mode needs only its own phase. With `strip_omega_rad_s` (one per
+  /// strip), strip j is evaluated at that frequency instead.
   std::vector<Eigen::MatrixXcd> build(const BladeMatrices& blade, const OperatingPoint& op,
                                       int blade_count, double omega_rad_s,
                                       std::vector<StripAeroReport>* report = nullptr,
                                       const std::vector<int>* phases = nullptr,
-                                      Accuracy accuracy = Accuracy::exact) const;
+                                      Accuracy accuracy = Accuracy::exact,
+                                      const std::vector<double>* strip_omega_rad_s = nullptr) const;
 
   /// Smallest resonance margin (AeroModel::resonance_margin) over the strips
   /// and `phases` for aero frequencies from omega_lo to omega_hi, sampled so
-  /// that a resonance moving through cannot hide between two samples.
+  /// that a resonance moving through cannot hide between two samples;
+  /// `by_strip` (if given) receives each strip's own smallest margin. Only
+  /// margins below `floor_rad` are exact: far from every resonance the
+  /// samples are spaced out, and the value returned is then merely known to
+  /// be at least floor_rad.
   double resonance_margin_along(const BladeMatrices& blade, const OperatingPoint& op,
                                 int blade_count, const std::vector<int>& phases,
-                                double omega_lo_rad_s, double omega_hi_rad_s) const;
+                                double omega_lo_rad_s, double omega_hi_rad_s,
+                                std::vector<double>* by_strip = nullptr,
+                                double floor_rad = 1e300) const;
 
   /// Coefficients of one case through the cache (thread-safe).
   AeroCoefficients coefficients(AeroRegime regime, const AeroCase& c,

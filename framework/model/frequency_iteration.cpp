@@ -3,6 +3,7 @@
 #include <atomic>
 #include <cmath>
 #include <optional>
+#include <stdexcept>
 #include <thread>
 
 #include "eigen/mode_tracking.hpp"
@@ -14,10 +15,10 @@ std::vector<CascadeEigenpair> solve_cascade(const Study& study, const AssembledC
                                             const OperatingPoint& op, double omega0_rad_s,
                                             double omega_aero_rad_s, CascadeProblem* problem_out,
                                             const std::vector<int>* phases,
-                                            std::vector<StripAeroReport>* report,
-                                            Accuracy accuracy) {
-  CascadeProblem problem =
-      make_problem(study, cascade, op, omega0_rad_s, omega_aero_rad_s, report, phases, accuracy);
+                                            std::vector<StripAeroReport>* report, Accuracy accuracy,
+                                            const std::vector<double>* strip_omega_rad_s) {
+  CascadeProblem problem = make_problem(study, cascade, op, omega0_rad_s, omega_aero_rad_s, report,
+                                        phases, accuracy, strip_omega_rad_s);
   std::vector<CascadeEigenpair> pairs = study.solver->solve(problem);
   if (problem_out) *problem_out = std::move(problem);
   return pairs;
@@ -53,7 +54,7 @@ std::optional<std::vector<int>> phases_of(const CascadeEigenpair& pair, Mistunin
 
 IteratedMode iterate_one(const Study& study, const AssembledCascade& cascade,
                          const OperatingPoint& op, double omega0, const CascadeEigenpair& start,
-                         const IterationSettings& settings) {
+                         const IterationSettings& settings, const std::vector<char>& live) {
   IteratedMode mode;
   mode.pair = start;
   const Eigen::Index dofs = cascade.blades.front().mass.rows();
@@ -68,9 +69,15 @@ IteratedMode iterate_one(const Study& study, const AssembledCascade& cascade,
   double last_omega = 0.0, last_residual = 0.0, fallback = 0.0;
   bool have_last = false, secant_step = false;
   Eigen::VectorXcd previous = start.blade_coordinates;
+  std::vector<double> strip_omega;
   for (int it = 1; it <= settings.max_iterations; ++it) {
-    const auto pairs = solve_cascade(study, cascade, op, omega0, omega_aero, nullptr,
-                                     phases ? &*phases : nullptr, nullptr, settings.accuracy);
+    if (!live.empty()) {
+      strip_omega.resize(live.size());
+      for (std::size_t j = 0; j < live.size(); ++j) strip_omega[j] = live[j] ? omega_aero : omega0;
+    }
+    const auto pairs =
+        solve_cascade(study, cascade, op, omega0, omega_aero, nullptr, phases ? &*phases : nullptr,
+                      nullptr, settings.accuracy, live.empty() ? nullptr : &strip_omega);
     double best_mac = -1.0;
     std::size_t best = 0;
     for (std::size_t j = 0; j < pairs.size(); ++j) {
@@ -121,10 +128,15 @@ IteratedMode iterate_one(const Study& study, const AssembledCascade& cascade,
 std::vector<IteratedMode> iterate_frequencies(const Study& study, const AssembledCascade& cascade,
                                               const OperatingPoint& op, double omega0_rad_s,
                                               const std::vector<CascadeEigenpair>& start,
-                                              const IterationSettings& settings) {
+                                              const IterationSettings& settings,
+                                              const std::vector<std::vector<char>>* live_strips) {
+  if (live_strips && live_strips->size() != start.size())
+    throw std::invalid_argument("iterate_frequencies: one strip mask per mode expected");
+  static const std::vector<char> all_strips;
   std::vector<IteratedMode> out(start.size());
   parallel_for(start.size(), study.threads, [&](std::size_t i) {
-    out[i] = iterate_one(study, cascade, op, omega0_rad_s, start[i], settings);
+    out[i] = iterate_one(study, cascade, op, omega0_rad_s, start[i], settings,
+                         live_strips ? (*live_strips)[i] : all_strips);
   });
   return out;
 }

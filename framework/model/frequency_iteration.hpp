@@ -34,14 +34,19 @@ std::vector<CascadeEigenpair> solve_cascade(const Study& study, const AssembledC
                                             double omega_aero_rad_s, CascadeProblem* problem_out,
                                             const std::vector<int>* phases = nullptr,
                                             std::vector<StripAeroReport>* report = nullptr,
-                                            Accuracy accuracy = Accuracy::exact);
+                                            Accuracy accuracy = Accuracy::exact,
+                                            const std::vector<double>* strip_omega_rad_s = nullptr);
 
 /// Iterates each of `start` (eigenpairs of a solve at omega0) to its own
 /// frequency. Independent modes run on study.threads threads; the result
-/// does not depend on the thread count.
-std::vector<IteratedMode> iterate_frequencies(const Study& study, const AssembledCascade& cascade,
-                                              const OperatingPoint& op, double omega0_rad_s,
-                                              const std::vector<CascadeEigenpair>& start,
-                                              const IterationSettings& settings);
+/// does not depend on the thread count. With `live_strips` (one mask per
+/// start mode, one entry per strip; an empty mask means all strips), only
+/// the marked strips' aerodynamics follow the iterated frequency and the
+/// others stay at omega0: a cheap probe of what the strips near an acoustic
+/// resonance do to a mode.
+std::vector<IteratedMode> iterate_frequencies(
+    const Study& study, const AssembledCascade& cascade, const OperatingPoint& op,
+    double omega0_rad_s, const std::vector<CascadeEigenpair>& start,
+    const IterationSettings& settings, const std::vector<std::vector<char>>* live_strips = nullptr);
 
 }  // namespace astromic::model

@@ -465,11 +465,12 @@ AssembledCascade assemble_cascade(const Study& study, const OperatingPoint& op) 
 CascadeProblem make_problem(const Study& study, const AssembledCascade& cascade,
                             const OperatingPoint& op, double omega0_rad_s, double omega_aero_rad_s,
                             std::vector<StripAeroReport>* report, const std::vector<int>* phases,
-                            Accuracy accuracy) {
+                            Accuracy accuracy, const std::vector<double>* strip_omega_rad_s) {
   CascadeProblem problem;
   problem.blade_count = static_cast<int>(cascade.blades.size());
   problem.reference_frequency_rad_s = omega0_rad_s;
   problem.symmetry = cascade.symmetry;
+  if (phases) problem.wanted_phases = *phases;
   for (const auto& blade : cascade.blades) {
     problem.mass.push_back(blade.mass);
     problem.stiffness.push_back(blade.stiffness);
@@ -479,7 +480,8 @@ CascadeProblem make_problem(const Study& study, const AssembledCascade& cascade,
     // Mistuning changes stiffness or mass, not the mode-shape kinematics of
     // the strips: blade 0's strips stand for every blade.
     problem.aero = study.aero->build(cascade.blades.front(), op, problem.blade_count,
-                                     omega_aero_rad_s, report, phases, accuracy);
+                                     omega_aero_rad_s, report, phases, accuracy,
+                                     strip_omega_rad_s);
   } else {
     problem.aero.assign(problem.blade_count, Eigen::MatrixXcd::Zero(dofs, dofs));
   }

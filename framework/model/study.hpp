@@ -81,11 +81,13 @@ struct AssembledCascade {
 AssembledCascade assemble_cascade(const Study& study, const OperatingPoint& op);
 
 /// Eq. (15) at reference frequency omega0 with aero evaluated at omega_aero.
-/// With `phases`, only those aero blocks are computed (see AeroMatrixBuilder).
+/// With `phases`, only those aero blocks are computed; with
+/// `strip_omega_rad_s`, each strip at its own frequency (see AeroMatrixBuilder).
 CascadeProblem make_problem(const Study& study, const AssembledCascade& cascade,
                             const OperatingPoint& op, double omega0_rad_s, double omega_aero_rad_s,
                             std::vector<StripAeroReport>* report = nullptr,
                             const std::vector<int>* phases = nullptr,
-                            Accuracy accuracy = Accuracy::exact);
+                            Accuracy accuracy = Accuracy::exact,
+                            const std::vector<double>* strip_omega_rad_s = nullptr);
 
 }  // namespace astromic::model

@@ -39,8 +39,11 @@ std::vector<CascadeEigenpair> solve_alternate(const CascadeProblem& problem,
   stiffness << k_mean, k_split, k_split, k_mean;
   std::vector<CascadeEigenpair> pairs;
   pairs.reserve(static_cast<std::size_t>(n_blades) * static_cast<std::size_t>(dof));
+  const std::vector<bool> wanted = wanted_blocks(problem);
   for (int r = 0; r < half; ++r) {
     const int partner = r + half;
+    if (!wanted[static_cast<std::size_t>(r)] && !wanted[static_cast<std::size_t>(partner)])
+      continue;
     Eigen::MatrixXcd mass(2 * dof, 2 * dof);
     mass << m_mean + problem.aero[static_cast<std::size_t>(r)], m_split, m_split,
         m_mean + problem.aero[static_cast<std::size_t>(partner)];

@@ -82,6 +82,21 @@ int validated_dof_per_blade(const CascadeProblem& problem) {
   return dof;
 }
 
+std::vector<bool> wanted_blocks(const CascadeProblem& problem) {
+  const auto n = static_cast<std::size_t>(problem.blade_count);
+  if (problem.wanted_phases.empty()) return std::vector<bool>(n, true);
+  std::vector<bool> wanted(n, false);
+  for (int r : problem.wanted_phases) {
+    if (r < 0 || r >= problem.blade_count) {
+      throw ParameterError("wanted_phases", "cascade problem: phase index " + std::to_string(r) +
+                                                " outside 0.." +
+                                                std::to_string(problem.blade_count - 1));
+    }
+    wanted[static_cast<std::size_t>(r)] = true;
+  }
+  return wanted;
+}
+
 std::string tuned_violation(const CascadeProblem& problem, double tolerance) {
   std::string why = periodic_violation(problem.mass, "mass", 1, tolerance);
   if (why.empty()) why = periodic_violation(problem.stiffness, "stiffness", 1, tolerance);

@@ -20,6 +20,10 @@ namespace astromic::cascade_solvers {
 /// "blade_count" or "reference_frequency_rad_s") naming the offending entry.
 int validated_dof_per_blade(const CascadeProblem& problem);
 
+/// Per phase index, whether the problem's wanted_phases name it (all true
+/// when it names none); throws ParameterError for an index outside 0..N-1.
+std::vector<bool> wanted_blocks(const CascadeProblem& problem);
+
 /// Empty when all blades are identical within `tolerance`, otherwise why not.
 std::string tuned_violation(const CascadeProblem& problem, double tolerance);
 /// Empty when N is even and blades s, s+2 are identical within `tolerance`.

@@ -23,7 +23,9 @@ std::vector<CascadeEigenpair> solve_tuned(const CascadeProblem& problem,
   const Eigen::MatrixXcd mass = problem.mass.front().cast<std::complex<double>>();
   std::vector<CascadeEigenpair> pairs;
   pairs.reserve(static_cast<std::size_t>(n_blades) * static_cast<std::size_t>(dof));
+  const std::vector<bool> wanted = wanted_blocks(problem);
   for (int r = 0; r < n_blades; ++r) {
+    if (!wanted[static_cast<std::size_t>(r)]) continue;
     const eigen::GeneralizedEigenResult result = eigen::solve_generalized(
         stiffness, mass + problem.aero[static_cast<std::size_t>(r)], method);
     for (int j = 0; j < dof; ++j) {

@@ -130,6 +130,93 @@ TEST(AeroMatrix, ScreeningInstancesAreCoarseButClose) {
   }
 }
 
+// The paper's rotor at its design point, assembled.
+struct DesignPointRow {
+  Study study;
+  OperatingPoint op;
+  AssembledCascade cascade;
+  const BladeMatrices& blade() const { return cascade.blades.front(); }
+  int blades() const { return static_cast<int>(cascade.blades.size()); }
+};
+
+DesignPointRow design_point_row() {
+  DesignPointRow row{
+      load_study(std::string(ASTROMIC_SOURCE_DIR) + "/configs/nasa_fan/tuned_design_point.toml",
+                 builtin_options(), analyses::analysis_definitions()),
+      {},
+      {}};
+  row.op = row.study.operating_point.value();
+  row.cascade = assemble_cascade(row.study, row.op);
+  return row;
+}
+
+// Strip theory is a sum over strips: switching strips to another aero
+// frequency one at a time adds up to switching them all, and switching all
+// equals building at that frequency.
+TEST(AeroMatrix, PerStripFrequenciesAddUpStripByStrip) {
+  const DesignPointRow row = design_point_row();
+  ASSERT_TRUE(row.study.aero);
+  const Study& study = row.study;
+  const OperatingPoint& op = row.op;
+  const BladeMatrices& blade = row.blade();
+  const int n = row.blades();
+  const std::vector<int> phases = {3, 17};
+  const double w0 = 1380.0, w1 = 1420.0;
+  const auto a0 = study.aero->build(blade, op, n, w0, nullptr, &phases, Accuracy::screening);
+  const auto a1 = study.aero->build(blade, op, n, w1, nullptr, &phases, Accuracy::screening);
+  const std::size_t strips = blade.strips.size();
+  const std::vector<double> all_w1(strips, w1);
+  const auto a_all =
+      study.aero->build(blade, op, n, w0, nullptr, &phases, Accuracy::screening, &all_w1);
+  std::vector<Eigen::MatrixXcd> sum(a0.size());
+  for (int r : phases) sum[r] = Eigen::MatrixXcd::Zero(a0[r].rows(), a0[r].cols());
+  for (std::size_t j = 0; j < strips; ++j) {
+    std::vector<double> one(strips, w0);
+    one[j] = w1;
+    const auto a_one =
+        study.aero->build(blade, op, n, w0, nullptr, &phases, Accuracy::screening, &one);
+    for (int r : phases) sum[r] += a_one[r] - a0[r];
+  }
+  for (int r : phases) {
+    const double scale = a1[r].norm();
+    EXPECT_LT((a_all[r] - a1[r]).norm(), 1e-14 * scale) << r;
+    EXPECT_LT((sum[r] - (a1[r] - a0[r])).norm(), 1e-12 * scale) << r;
+    EXPECT_GT((a1[r] - a0[r]).norm(), 1e-3 * scale) << "the frequencies barely differ";
+  }
+  const std::vector<double> wrong(strips + 1, w0);
+  EXPECT_THROW(study.aero->build(blade, op, n, w0, nullptr, &phases, Accuracy::screening, &wrong),
+               DomainError);
+}
+
+// The margin along a frequency range with a floor: exact wherever the dense
+// sampling finds it below the floor, and never below the floor otherwise.
+TEST(AeroMatrix, ResonanceMarginWithAFloorSkipsOnlyWhatCannotMatter) {
+  const DesignPointRow row = design_point_row();
+  const AeroMatrixBuilder& aero = *row.study.aero;
+  const int n = row.blades();
+  int below = 0;
+  for (int r = 0; r < n; ++r) {
+    const std::vector<int> phases = {r};
+    std::vector<double> dense, sparse;
+    const double m_dense =
+        aero.resonance_margin_along(row.blade(), row.op, n, phases, 1300.0, 1450.0, &dense);
+    const double m_sparse =
+        aero.resonance_margin_along(row.blade(), row.op, n, phases, 1300.0, 1450.0, &sparse, 0.05);
+    ASSERT_EQ(dense.size(), sparse.size());
+    for (std::size_t j = 0; j < dense.size(); ++j) {
+      if (dense[j] < 0.05) {
+        ++below;
+        EXPECT_LT(sparse[j], 0.05) << "phase " << r << ", strip " << j;
+        EXPECT_NEAR(sparse[j], dense[j], 0.01) << "phase " << r << ", strip " << j;
+      } else {
+        EXPECT_GE(sparse[j], 0.05 - 0.01) << "phase " << r << ", strip " << j;
+      }
+    }
+    EXPECT_EQ(m_dense < 0.05, m_sparse < 0.05) << r;
+  }
+  EXPECT_GT(below, 0) << "no strip came near a resonance: the test proves nothing";
+}
+
 double least_stable_mu(double reduced_velocity, double* frequency_ratio) {
   Study study = load_study_text(section_config(reduced_velocity), "section.toml", builtin_options(),
                                 analyses::analysis_definitions());

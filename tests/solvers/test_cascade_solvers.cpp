@@ -138,6 +138,54 @@ TEST_P(CascadeAllMethods, AlternateAndGeneralAgreeOnAnAlternateCascade) {
   }
 }
 
+// wanted_phases: the tuned and alternate solvers return just the blocks
+// holding the wanted phases, identical to those of the full solve.
+TEST(CascadeSolvers, WantedPhasesSelectWholeBlocks) {
+  struct Case {
+    Shape shape;
+    std::vector<int> wanted;
+    std::size_t blocks;  // independent blocks returned
+  };
+  const int n_blades = 8, dof = 3;
+  const Case cases[] = {{Shape::tuned, {5}, 1},
+                        {Shape::tuned, {1, 6}, 2},
+                        {Shape::alternate, {6}, 1},
+                        {Shape::alternate, {2, 6}, 1},
+                        {Shape::alternate, {0, 3}, 2}};
+  for (const Case& c : cases) {
+    CascadeProblem p = make_problem(c.shape, n_blades, dof, 51);
+    const auto full = c.shape == Shape::tuned
+                          ? solve_tuned(p, GeneralizedMethod::automatic, kTolerance)
+                          : solve_alternate(p, GeneralizedMethod::automatic, kTolerance);
+    p.wanted_phases = c.wanted;
+    const auto some = c.shape == Shape::tuned
+                          ? solve_tuned(p, GeneralizedMethod::automatic, kTolerance)
+                          : solve_alternate(p, GeneralizedMethod::automatic, kTolerance);
+    const std::size_t per_block = c.shape == Shape::tuned ? dof : 2 * dof;
+    ASSERT_EQ(some.size(), c.blocks * per_block);
+    for (const auto& pair : some) {
+      // Its wave coordinates live on wanted phases (or their alternate partners).
+      bool on_wanted = false;
+      for (int r : c.wanted) {
+        const int partner = (r + n_blades / 2) % n_blades;
+        double energy = pair.wave_coordinates.segment(r * dof, dof).squaredNorm();
+        if (c.shape == Shape::alternate)
+          energy += pair.wave_coordinates.segment(partner * dof, dof).squaredNorm();
+        on_wanted = on_wanted || energy > 1.0 - 1e-12;
+      }
+      EXPECT_TRUE(on_wanted);
+      double best = 1e300;
+      for (const auto& f : full) best = std::min(best, std::abs(f.gamma - pair.gamma));
+      EXPECT_LT(best, 1e-12 * std::abs(pair.gamma));
+    }
+    p.wanted_phases = {n_blades};
+    EXPECT_THROW(c.shape == Shape::tuned
+                     ? solve_tuned(p, GeneralizedMethod::automatic, kTolerance)
+                     : solve_alternate(p, GeneralizedMethod::automatic, kTolerance),
+                 ParameterError);
+  }
+}
+
 TEST_P(CascadeAllMethods, GeneralMatchesTheBladeCoordinatePencil) {
   const CascadeProblem p = make_problem(Shape::general, 7, 4, 41);
   const auto general = solve_general(p, GetParam());

@@ -22,6 +22,12 @@ struct CascadeProblem {
   std::vector<Eigen::MatrixXcd> stiffness;  ///< per blade, n x n
   std::vector<Eigen::MatrixXcd> aero;       ///< per phase index r, n x n
   MistuningSymmetry symmetry = MistuningSymmetry::general;
+  /// SDK 0.4. Phase indices whose eigenpairs are wanted (empty: all). A
+  /// solver whose problem splits into independent blocks (tuned: one phase;
+  /// alternate: r and r + N/2) may return only the blocks holding one of
+  /// them; the others' aero blocks may then be left zero. A solver that does
+  /// not split ignores it.
+  std::vector<int> wanted_phases;
 };
 
 struct CascadeEigenpair {

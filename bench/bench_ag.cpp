@@ -70,12 +70,14 @@ BENCHMARK(BM_TransonicRuleStripNewStripScreening)->Unit(benchmark::kMillisecond)
 
 // The paper's five supersonic design-point strips x 28 phases (the first,
 // M_eff 1.01, at M 1.1 by the transonic rule), as the framework asks for them.
-void BM_DesignPointSupersonicStrips(benchmark::State& state) {
+void design_point_strips(benchmark::State& state, bool screening) {
   const double mach[5] = {1.1, 1.142, 1.269, 1.371, 1.434};
   const double stagger_deg[5] = {57.7, 61.0, 64.0, 66.5, 68.0};
   const double gap[5] = {0.6, 0.66, 0.72, 0.78, 0.84};
   const double k[5] = {0.46, 0.44, 0.42, 0.40, 0.38};
-  const astromic::supersonic::SupersonicCascade model;
+  astromic::supersonic::Options options;
+  options.screening = screening;
+  const astromic::supersonic::SupersonicCascade model(options);
   int sweep = 0;
   for (auto _ : state) {
     ++sweep;
@@ -92,7 +94,14 @@ void BM_DesignPointSupersonicStrips(benchmark::State& state) {
     }
   }
 }
+void BM_DesignPointSupersonicStrips(benchmark::State& state) { design_point_strips(state, false); }
 BENCHMARK(BM_DesignPointSupersonicStrips)->Unit(benchmark::kMillisecond);
+// The same with the screening instance, as the solve at omega0 that ranks
+// the modes asks for them.
+void BM_DesignPointSupersonicStripsScreening(benchmark::State& state) {
+  design_point_strips(state, true);
+}
+BENCHMARK(BM_DesignPointSupersonicStripsScreening)->Unit(benchmark::kMillisecond);
 
 // One solve at the base discretisation (contour far-image sum), no error estimate.
 void BM_EvaluateBaseResolution(benchmark::State& state) {

@@ -595,7 +595,8 @@ struct ContourShape {
   bool operator==(const ContourShape&) const = default;
 };
 
-ContourShape contour_shape(const CascadeGeometry& g, const std::vector<Complex>& poles) {
+ContourShape contour_shape(const CascadeGeometry& g, const std::vector<Complex>& poles,
+                           double eps_fraction = 0.5) {
   const double root = std::sqrt(g.e * g.e - g.beta * g.beta * g.d * g.d);
   const double omega_star = g.lambda * g.e / root;
   const double eps_max = g.lambda * g.beta * g.d / root;
@@ -604,7 +605,7 @@ ContourShape contour_shape(const CascadeGeometry& g, const std::vector<Complex>&
   // Right-type poles (Re s > 0) inside the central region must stay right of
   // the vertical segment: it runs halfway between them and the axis (at most
   // eps_max / 2, where |z| = 1 at the band's centre).
-  double eps = 0.5 * eps_max;
+  double eps = eps_fraction * eps_max;
   for (int pass = 0; pass < 4; ++pass)
     for (Complex pl : poles) {
       const double x = pl.real(), y = pl.imag();
@@ -659,13 +660,14 @@ struct FarContour {
   int first_far = 1;  // Q0 + 1
   ContourShape shape;
   std::vector<Complex> s, weight, zeta;
-  std::vector<int> kind;  // 0 vertical segment, 1 upper ray, 2 lower ray, 3 other
+  std::vector<Complex> ds;  // the Gauss weight of ds at each node (half-length times w_m)
+  std::vector<int> kind;    // 0 vertical segment, 1 upper ray, 2 lower ray, 3 other
   std::vector<Complex> panel_mid, panel_half;  // Gauss panels (for pole-distance tests)
   std::vector<double> panel_reach;             // kRho |half|: beyond it a pole is clear
 };
 
 FarContour far_contour(const CascadeGeometry& g, const Resolution& res,
-                       const std::vector<Complex>& poles) {
+                       const std::vector<Complex>& poles, double eps_fraction = 0.5) {
   FarContour out;
   const double dm = g.delta_minus;
   out.first_far = first_far_image(g, res);
@@ -673,7 +675,7 @@ FarContour far_contour(const CascadeGeometry& g, const Resolution& res,
   const double root = std::sqrt(g.e * g.e - g.beta * g.beta * g.d * g.d);
   const double omega_star = g.lambda * g.e / root;
   const double lo_band = -g.nu - omega_star, hi_band = -g.nu + omega_star;
-  out.shape = contour_shape(g, poles);
+  out.shape = contour_shape(g, poles, eps_fraction);
   const double eps = out.shape.eps;
 
   // Points near which the integrand is nearly singular: branch points,
@@ -696,6 +698,7 @@ FarContour far_contour(const CascadeGeometry& g, const Resolution& res,
       const Complex big_s = root_s(g, s);
       const Complex log_zeta = s * g.e - g.beta * g.d * big_s;
       out.s.push_back(s);
+      out.ds.push_back(half * rule.w[m]);
       out.zeta.push_back(exp_finite(log_zeta));
       out.weight.push_back(inv_2pi_i * half * rule.w[m] * g.beta * big_s / (s + Complex(0.0, g.k)) *
                            exp_finite(q * log_zeta));
@@ -823,6 +826,69 @@ bool generic_contour_serves(const CascadeGeometry& g, const FarContour& generic,
       const Complex r = std::sqrt(t - 1.0) * std::sqrt(t + 1.0);
       if (std::abs(t + r) < kRho && std::abs(t - r) < kRho) return false;
     }
+  }
+  return true;
+}
+
+// A phase whose cascade poles keep the pole-free contour from serving it
+// (generic_contour_serves) can still use it and its exponentials, with one
+// correction term per pole p: K_own(r) = K_generic(r) + sum_p D_p e^{p r}.
+// Near p the integrand is A_p e^{s r} / (s - p), with
+//   A_p = (1 / 2 pi i) beta S / (s + i k) / (-(e - beta d S'(p))),  S' = (s + i nu) / S
+// (at the pole e^{-i sigma} zeta = 1, so the phase factors are 1). Subtracting
+// A_p e^{p r} / (s - p) leaves an integrand the Gauss panels integrate as
+// well as if p were far away; the subtracted part is integrated exactly,
+// panel by panel (log((b - p)/(a - p))), minus what the panels' Gauss rule
+// makes of it. A pole on the wrong side of the generic contour adds its
+// residue, -2 pi i w A_p e^{p r} with w the winding number of the generic
+// contour followed by the reversed own one. False (build the phase's own
+// contour) when a pole lies on a panel or two poles nearly coincide (near
+// resonance, where they meet in a branch point).
+// The shared contour's vertical segment runs at this fraction of eps_max
+// (a phase's own contour at up to 1/2): with the pole corrections every
+// phase can use it, and closer to the axis the integrand, which grows like
+// e^{Re s (Q0 e + r)}, is smaller. Measured at the coarsest rung (8 contour
+// nodes) against a 24-node own contour, over 10 strips x 28 phases: worst
+// error of the far kernel 2.3e-6 with 0.1 (M 1.1, k 2), 5e-5 with 0.25,
+// 2.3e-3 with 0.5; on the paper's strips 2e-11 (the phases' own contours:
+// up to 2.6e-4 at this rung).
+constexpr double kSharedEpsFraction = 0.1;
+
+bool pole_corrections(const CascadeGeometry& g, const FarContour& generic,
+                      const std::vector<Complex>& poles, std::vector<Complex>& coefficient) {
+  coefficient.assign(poles.size(), Complex(0.0, 0.0));
+  const ContourShape own = contour_shape(g, poles);
+  std::vector<Complex> loop;
+  if (!(own == generic.shape)) {
+    double far = 1.0;
+    for (const Complex& p : poles) far = std::max(far, 2.0 * std::abs(p));
+    loop = contour_corners(g, generic.shape, far);
+    const std::vector<Complex> back = contour_corners(g, own, far);
+    loop.insert(loop.end(), back.rbegin(), back.rend());
+  }
+  const Complex two_pi_i(0.0, 2.0 * kPi);
+  const std::size_t per_panel = generic.s.size() / generic.panel_mid.size();
+  for (std::size_t q = 0; q < poles.size(); ++q) {
+    const Complex p = poles[q];
+    for (std::size_t o = 0; o < q; ++o)
+      if (std::abs(poles[o] - p) < 1e-3 * std::max(1.0, std::abs(p))) return false;
+    const Complex big_s = root_s(g, p);
+    const Complex slope = g.e - g.beta * g.d * (p + Complex(0.0, g.nu)) / big_s;
+    const Complex a_p = g.beta * big_s / (p + Complex(0.0, g.k)) / (-slope) / two_pi_i;
+    Complex bracket =
+        loop.empty() ? Complex(0.0, 0.0) : -two_pi_i * double(winding_number(loop, p));
+    for (std::size_t i = 0; i < generic.panel_mid.size(); ++i) {
+      const Complex mid = generic.panel_mid[i], half = generic.panel_half[i];
+      const Complex t = (p - mid) / half;  // the pole in the panel's [-1, 1] coordinate
+      // Beyond Bernstein parameter 8 the 8-node Gauss rule is exact to 1e-14.
+      if (std::abs(t.real()) > 8.0 || std::abs(t.imag()) > 8.0) continue;
+      if (std::abs(t.imag()) < 1e-9 && std::abs(t.real()) <= 1.0) return false;
+      Complex quadrature(0.0, 0.0);
+      for (std::size_t n = i * per_panel; n < (i + 1) * per_panel; ++n)
+        quadrature += generic.ds[n] / (generic.s[n] - p);
+      bracket += std::log((t - 1.0) / (t + 1.0)) - quadrature;
+    }
+    coefficient[q] = a_p * bracket;
   }
   return true;
 }
@@ -1322,14 +1388,20 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
     const std::vector<double>& rc = parts->far_r;
     const int nc = static_cast<int>(rc.size());
     const std::vector<Complex> poles = cascade_poles(g);
-    if (res.share_contour && !parts->generic) parts->generic = far_contour(g, res, {});
+    if (res.share_contour && !parts->generic)
+      parts->generic = far_contour(g, res, {}, kSharedEpsFraction);
     std::vector<Complex> weights;
     Eigen::VectorXcd kc(nc);
-    if (res.share_contour && generic_contour_serves(g, *parts->generic, poles)) {
+    std::vector<Complex> correction;
+    const bool serves = res.share_contour && generic_contour_serves(g, *parts->generic, poles);
+    if (serves || (res.share_contour && pole_corrections(g, *parts->generic, poles, correction))) {
       if (parts->far_exp.size() == 0) parts->far_exp = exponential_table(*parts->generic, rc);
       phase_weights(*parts->generic, g.sigma, weights);
       kc = parts->far_exp * Eigen::Map<const Eigen::VectorXcd>(
                                 weights.data(), static_cast<Eigen::Index>(weights.size()));
+      if (!serves)
+        for (std::size_t q = 0; q < poles.size(); ++q)
+          for (int c = 0; c < nc; ++c) kc[c] += correction[q] * exp_finite(poles[q] * rc[c]);
     } else {
       const FarContour own = far_contour(g, res, poles);
       phase_weights(own, g.sigma, weights);

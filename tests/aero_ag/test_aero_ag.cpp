@@ -378,12 +378,12 @@ TEST(Cascade, FarImageContourAgreesWithWindowedImageSum) {
   }
 }
 
-// The phases of a strip share one contour, built without cascade poles,
-// whenever no pole of the phase lies between it and the phase's own graded
-// contour and none comes near its panels. By Cauchy's theorem both give the
-// same integral; the check is that the quadratures agree too, at the
-// ladder's two coarsest rungs, well below the default tolerance, over
-// phases that do and do not share (near resonance a phase builds its own).
+// The phases of a strip share one contour, built without cascade poles;
+// a phase whose poles come near its panels (or, in principle, lie on its
+// wrong side) adds one closed-form term per pole. By Cauchy's theorem both
+// give the same integral as the phase's own graded contour; the check is
+// that the quadratures agree too, at the ladder's two coarsest rungs, well
+// below the default tolerance, over phases with and without corrections.
 TEST(Cascade, SharedContourAgreesWithPhaseOwnContour) {
   struct Case {
     double mach, k, gap, stagger;
@@ -413,6 +413,35 @@ TEST(Cascade, SharedContourAgreesWithPhaseOwnContour) {
     }
   }
   EXPECT_GT(compared, 200);
+}
+
+// The same near acoustic resonances, where the poles close in on the
+// contour: phases 1e-4 to 2e-2 rad from each resonant angle of the paper's
+// transonic-rule strip and tip strip (a phase's own contour is then graded
+// toward its poles; the shared one subtracts them).
+TEST(Cascade, SharedContourAgreesNearResonances) {
+  int compared = 0;
+  for (const AeroCase& base :
+       {make_case(1.1, 0.46, 0.6, 57.7, 0.0), make_case(1.434, 0.38, 0.84, 68.0, 0.0)}) {
+    for (double resonant : SupersonicCascade::resonant_ibpa_rad(base)) {
+      for (double offset : {-2e-2, -1e-3, -1e-4, 1e-4, 1e-3, 2e-2}) {
+        AeroCase c = base;
+        c.ibpa_rad = resonant + offset;
+        Resolution shared;
+        shared.nodes_per_panel = 6;
+        shared.max_panel_length = 0.7;
+        shared.contour_nodes = 8;
+        Resolution own = shared;
+        own.share_contour = false;
+        const AeroCoefficients a = SupersonicCascade::evaluate_at(c, shared);
+        const AeroCoefficients b = SupersonicCascade::evaluate_at(c, own);
+        EXPECT_LT(max_diff(a, b), 2e-7 * max_abs(b))
+            << "M " << c.mach << " sigma " << c.ibpa_rad << " (" << offset << " from resonance)";
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GE(compared, 24);
 }
 
 // A strip's first two phases take cheaper routes than its later ones (the
@@ -615,7 +644,7 @@ TEST(Plugin, DescriptorAndFactory) {
   const astromic::PluginEntry& entry = adamczyk_goldstein_entry();
   EXPECT_EQ(entry.descriptor.name, "adamczyk_goldstein");
   EXPECT_EQ(entry.descriptor.kind, astromic::PluginKind::aero_model);
-  EXPECT_EQ(entry.descriptor.version, "1.1.0");
+  EXPECT_EQ(entry.descriptor.version, "1.2.0");
   ASSERT_EQ(entry.descriptor.parameters.size(), 2u);
   EXPECT_EQ(entry.descriptor.parameters[0].name, "tolerance");
   EXPECT_EQ(entry.descriptor.parameters[1].name, "screening");

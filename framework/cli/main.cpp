@@ -3,10 +3,21 @@
 // config error.
 #include <exception>
 #include <iostream>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "cli/commands.hpp"
 
 int main(int argc, char** argv) {
+  // The aero plugins build and drop many matrices of 0.1-10 MB per strip.
+  // With glibc's defaults each one is a fresh mmap whose pages fault in
+  // again (5 % of a mistuned flutter boundary); kept in the heap they are
+  // reused. Linux/glibc only.
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+  mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
+#endif
   try {
     return astromic::cli::dispatch(argc, argv);
   } catch (const std::exception& e) {

@@ -34,6 +34,20 @@ void BM_SmithOneEvaluation(benchmark::State& state) {
 }
 BENCHMARK(BM_SmithOneEvaluation)->Unit(benchmark::kMillisecond);
 
+// The same case on a strip not seen before (its reduced frequency changes
+// every time, as in a frequency iteration): nothing comes from the per-strip
+// parts that the phases of a strip share.
+void BM_SmithOneEvaluationNewStrip(benchmark::State& state) {
+  const astromic::smith::SmithCascade cascade;
+  astromic::AeroCase c = station_case(3, 5);
+  int i = 0;
+  for (auto _ : state) {
+    c.reduced_frequency = 0.45 * (1.0 + 1e-6 * (++i));
+    benchmark::DoNotOptimize(cascade.evaluate(c));
+  }
+}
+BENCHMARK(BM_SmithOneEvaluationNewStrip)->Unit(benchmark::kMillisecond);
+
 void BM_SmithIncompressibleEvaluation(benchmark::State& state) {
   const astromic::smith::SmithCascade cascade;
   astromic::AeroCase c;

@@ -466,16 +466,24 @@ struct Family {
   cd prefactor;  ///< also exp(i ref_alpha delta) of the family's first reference term
 };
 
-Family make_family(const CaseData& q, double delta, double sgn, double c, int side) {
-  Family f;
-  const double rho = side == 0 ? 1.0 : -1.0;
+// What a family does not owe to the phase: u, the series T_n(delta) and
+// Li_p(u) / u depend on the strip (M, k, geometry) and delta only, so the
+// phases of a strip share them at the interpolants' samples.
+struct FamilyBase {
+  cd u, one_minus_u;
+  cd t[kTailOrder + 1];
+  cd li[kTailOrder + 1];
+};
+
+FamilyBase make_family_base(const CaseData& q, double delta, double sgn, int side) {
+  FamilyBase f;
   const cd inv_w = side == 0 ? q.inv_zbar : q.inv_z;
   const cd mu = kI * (sgn * kTwoPi * delta) * inv_w;
   f.one_minus_u = -expm1_complex(mu);
   f.u = 1.0 - f.one_minus_u;
   // exp(i delta sum_{n>=1} P_{n+1} t^n) as a series in t, then times the residue series.
   const cd* p = q.tail_p[side];
-  cd x[kTailOrder + 1], ex[kTailOrder + 1], t[kTailOrder + 1];
+  cd x[kTailOrder + 1], ex[kTailOrder + 1];
   x[0] = 0.0;
   for (int n = 1; n <= kTailOrder; ++n) x[n] = kI * delta * p[n + 1];
   ex[0] = 1.0;
@@ -485,9 +493,21 @@ Family make_family(const CaseData& q, double delta, double sgn, double c, int si
     ex[n] = acc / static_cast<double>(n);
   }
   for (int n = 0; n <= kTailOrder; ++n) {
-    t[n] = 0.0;
-    for (int m = 0; m <= n; ++m) t[n] += q.tail_r[side][m] * ex[n - m];
+    f.t[n] = 0.0;
+    for (int m = 0; m <= n; ++m) f.t[n] += q.tail_r[side][m] * ex[n - m];
   }
+  polylog_over_u(mu, f.u, f.one_minus_u, f.li);
+  return f;
+}
+
+Family make_family(const CaseData& q, const FamilyBase& base, double delta, double sgn, double c,
+                   int side) {
+  Family f;
+  const double rho = side == 0 ? 1.0 : -1.0;
+  const cd inv_w = side == 0 ? q.inv_zbar : q.inv_z;
+  f.u = base.u;
+  f.one_minus_u = base.one_minus_u;
+  const cd* t = base.t;
   // 1 / s^n = (sgn / 2 pi)^n sum_l binom(n + l - 1, l) b^l / (j' + 1)^{n + l}, b = 1 - c.
   const double b = 1.0 - c;
   double b_power[kTailOrder + 1];
@@ -506,27 +526,38 @@ Family make_family(const CaseData& q, double delta, double sgn, double c, int si
     }
     f.coef[pp] = acc;
   }
-  cd li[kTailOrder + 1];
-  polylog_over_u(mu, f.u, f.one_minus_u, li);
   cd sum = 0.0;
-  for (int pp = 0; pp <= kTailOrder; ++pp) sum += f.coef[pp] * li[pp];
+  for (int pp = 0; pp <= kTailOrder; ++pp) sum += f.coef[pp] * base.li[pp];
   f.prefactor = exp_finite(kI * (sgn * kTwoPi * c) * delta * inv_w + rho * q.shift * delta * inv_w);
   f.closed = f.prefactor * sum;
   return f;
 }
 
+// The two families' bases at delta: j >= j0 (s > 0) and j < 0 (s < 0);
+// downstream poles are the upper ones (rho = sign s), upstream the lower
+// ones (rho = -sign s).
+struct SampleBase {
+  double delta;
+  FamilyBase family[2];
+  const FamilyBase& operator[](int i) const { return family[i]; }
+};
+SampleBase make_sample_base(const CaseData& q, double delta) {
+  const bool downstream = delta > 0.0;
+  return {delta,
+          {make_family_base(q, delta, 1.0, downstream ? 0 : 1),
+           make_family_base(q, delta, -1.0, downstream ? 1 : 0)}};
+}
+
 // G(delta) minus its singular part, for delta != 0.
 KernelResult kernel_smooth(const CaseData& q, ModeTable& modes, double delta, double eps,
-                           long max_modes) {
+                           long max_modes, const SampleBase& base) {
   const bool downstream = delta > 0.0;
   const double a = q.sigma0 / kTwoPi;
-  // Family of j >= j0 (s > 0) and of j < 0 (s < 0); downstream poles are
-  // the upper ones (rho = sign s), upstream the lower ones (rho = -sign s).
   const double c_pos = q.j0 == 1 ? 1.0 : a;
   const double c_neg = 1.0 - a;
   const Family fam[2] = {
-      make_family(q, delta, 1.0, c_pos, downstream ? 0 : 1),
-      make_family(q, delta, -1.0, c_neg, downstream ? 1 : 0),
+      make_family(q, base[0], delta, 1.0, c_pos, downstream ? 0 : 1),
+      make_family(q, base[1], delta, -1.0, c_neg, downstream ? 1 : 0),
   };
   cd closed = fam[0].closed + fam[1].closed;
   if (downstream) closed += q.wake_residue * std::polar(1.0, -q.k * delta);
@@ -621,6 +652,8 @@ class KernelInterpolant {
   KernelInterpolant(const CaseData& q, ModeTable& modes, double sign, double lo, double eps,
                     long max_modes)
       : sign_(sign), lo_(lo) {
+    std::vector<SampleBase>& bases = strip_bases(q, sign, lo);
+    std::size_t visited = 0;
     // Chebyshev-Lobatto points u_i = cos(pi i / m): doubling m keeps the
     // kernel values already computed (every second point).
     std::vector<cd> values;
@@ -633,7 +666,11 @@ class KernelInterpolant {
           continue;
         }
         const double u = std::cos(kPi * i / m);
-        const KernelResult kr = kernel_smooth(q, modes, sign_ * to_delta(u), eps, max_modes);
+        const double delta = sign_ * to_delta(u);
+        // The samples come in the same order for every phase of a strip.
+        if (visited == bases.size()) bases.push_back(make_sample_base(q, delta));
+        if (bases[visited].delta != delta) bases[visited] = make_sample_base(q, delta);
+        const KernelResult kr = kernel_smooth(q, modes, delta, eps, max_modes, bases[visited++]);
         next[i] = kr.value;
         tail_bound_ = std::max(tail_bound_, kr.tail_bound);
       }
@@ -725,6 +762,22 @@ class KernelInterpolant {
   }
   double to_delta(double u) const { return lo_ + 0.5 * (2.0 - lo_) * (1.0 + u); }
   double to_u(double delta) const { return 2.0 * (delta - lo_) / (2.0 - lo_) - 1.0; }
+  // The family bases of one strip and side, kept per thread for its other
+  // phases (the framework evaluates the phases of a strip together).
+  static std::vector<SampleBase>& strip_bases(const CaseData& q, double sign, double lo) {
+    struct Entry {
+      std::array<double, 6> key;
+      std::vector<SampleBase> bases;
+    };
+    thread_local std::vector<Entry> cache;
+    const std::array<double, 6> key = {q.mach, q.k, q.e, q.h, sign, lo};
+    for (Entry& e : cache)
+      if (e.key == key) return e.bases;
+    constexpr std::size_t kEntries = 4;
+    if (cache.size() >= kEntries) cache.erase(cache.begin());
+    cache.push_back({key, {}});
+    return cache.back().bases;
+  }
   double sign_, lo_;
   mutable std::vector<cd> coef_;  // Chebyshev series, made by series() when first needed
   std::vector<cd> samples_;
@@ -916,7 +969,7 @@ SmithCascade::TailExpansion SmithCascade::tail_expansion(const AeroCase& c, int 
 std::complex<double> SmithCascade::kernel(const AeroCase& c, double delta, double eps) {
   const CaseData q = make_case_data(c);
   ModeTable modes(q);
-  const KernelResult kr = kernel_smooth(q, modes, delta, eps, 10000000);
+  const KernelResult kr = kernel_smooth(q, modes, delta, eps, 10000000, make_sample_base(q, delta));
   cd singular = -q.beta / (kTwoPi * delta);
   double power = 1.0;
   for (int p = 0; p < q.log_terms; ++p) {

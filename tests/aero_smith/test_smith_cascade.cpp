@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <astromic/errors.hpp>
+#include <thread>
 
 #include "smith_cascade.hpp"
 #include "test_support.hpp"
@@ -10,6 +11,7 @@
 namespace {
 
 using astromic::AeroCase;
+using astromic::AeroCoefficients;
 using astromic::AeroStatus;
 using astromic::smith::SmithCascade;
 using astromic::smith::SmithOptions;
@@ -89,6 +91,29 @@ std::vector<double> resonances_blade_row_frame(const AeroCase& c) {
   }
   std::sort(out.begin(), out.end());
   return out;
+}
+
+// The phases of a strip share the phase-free parts of the kernel samples
+// (kept per thread). A phase evaluated after others of its strip, and after
+// another strip, must give exactly what it gives on a thread that has seen
+// nothing.
+TEST(SmithCascade, PhasesOfAStripShareNothingThatChangesTheResult) {
+  const SmithCascade cascade;
+  const AeroCase first = make_case(0.9, 0.45, 0.64, 59.0, 0.897);
+  AeroCoefficients cold;
+  std::thread([&] { cold = cascade.evaluate(first); }).join();
+  AeroCoefficients warm;
+  std::thread([&] {
+    for (double sigma : {0.0, 1.571, 3.59})
+      cascade.evaluate(make_case(0.9, 0.45, 0.64, 59.0, sigma));
+    cascade.evaluate(make_case(0.7, 0.38, 0.84, 68.0, 0.897));  // another strip
+    warm = cascade.evaluate(first);
+  }).join();
+  EXPECT_EQ(cold.l_hh, warm.l_hh);
+  EXPECT_EQ(cold.l_ha, warm.l_ha);
+  EXPECT_EQ(cold.l_ah, warm.l_ah);
+  EXPECT_EQ(cold.l_aa, warm.l_aa);
+  EXPECT_EQ(cold.error_estimate, warm.error_estimate);
 }
 
 TEST(SmithResonance, LocationsMatchCutOnCondition) {

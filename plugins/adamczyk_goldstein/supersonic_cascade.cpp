@@ -903,16 +903,41 @@ void phase_weights(const FarContour& contour, double sigma, std::vector<Complex>
 }
 // e^{s_n r_c} for every node n and sample point r_c (rows c). The sample
 // points come in pairs r, -r (c and nc - 1 - c): e^{-s r} is the reciprocal.
+// As in exponential_sums, e^{s r} = e^{Re s r} e^{i Im s r} with the factor
+// that a piece of the contour shares (Re s on the vertical segment, Im s on
+// a ray) computed once per sample, and e^{-s r} from the same two factors.
 Eigen::MatrixXcd exponential_table(const FarContour& contour, const std::vector<double>& rc) {
   const int nc = static_cast<int>(rc.size());
+  const int half = (nc + 1) / 2;
   const Eigen::Index nodes = static_cast<Eigen::Index>(contour.s.size());
   Eigen::MatrixXcd table(nc, nodes);
+  std::vector<double> vertical_grow(static_cast<std::size_t>(half));
+  for (int c = 0; c < half; ++c) vertical_grow[c] = std::exp(contour.shape.eps * rc[c]);
+  std::vector<Complex> ray_turn(static_cast<std::size_t>(half));
+  double ray_im = std::numeric_limits<double>::quiet_NaN();
   for (Eigen::Index i = 0; i < nodes; ++i) {
-    const Complex s = contour.s[static_cast<std::size_t>(i)];
-    for (int c = 0; c < (nc + 1) / 2; ++c) {
-      const Complex e = exp_finite(s * rc[c]);
-      table(c, i) = e;
-      table(nc - 1 - c, i) = 1.0 / e;
+    const std::size_t n = static_cast<std::size_t>(i);
+    const Complex s = contour.s[n];
+    const int kind = contour.kind[n];
+    if ((kind == 1 || kind == 2) && s.imag() != ray_im) {
+      ray_im = s.imag();
+      for (int c = 0; c < half; ++c) ray_turn[c] = unit_phase(ray_im * rc[c]);
+    }
+    for (int c = 0; c < half; ++c) {
+      double grow;
+      Complex turn;
+      if (kind == 0) {
+        grow = vertical_grow[c];
+        turn = unit_phase(s.imag() * rc[c]);
+      } else if (kind == 3) {
+        grow = std::exp(s.real() * rc[c]);
+        turn = unit_phase(s.imag() * rc[c]);
+      } else {
+        grow = std::exp(s.real() * rc[c]);
+        turn = ray_turn[c];
+      }
+      table(c, i) = grow * turn;
+      table(nc - 1 - c, i) = std::conj(turn) / grow;
     }
   }
   return table;

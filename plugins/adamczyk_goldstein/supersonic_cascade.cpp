@@ -666,6 +666,9 @@ struct FarContour {
   std::vector<double> panel_reach;             // kRho |half|: beyond it a pole is clear
 };
 
+// Largest phase change of e^{s r} over one contour panel (radians).
+constexpr double kMaxContourTurn = 4.0;
+
 FarContour far_contour(const CascadeGeometry& g, const Resolution& res,
                        const std::vector<Complex>& poles, double eps_fraction = 0.5) {
   FarContour out;
@@ -745,7 +748,17 @@ FarContour far_contour(const CascadeGeometry& g, const Resolution& res,
       const int la = depth(merged[i].second), lb = depth(merged[i + 1].second);
       graded_panels(ua, mid, la, la > 0, false, sub);
       graded_panels(mid, ub, lb, false, lb > 0, sub);
-      for (auto [x0, x1] : sub) add_panel(a + x0 * dir, a + x1 * dir, kind);
+      // e^{s r}, |r| <= 2, turns by 2 |ds| along a panel: long panels are
+      // split so that it turns by at most kMaxContourTurn (a contour with few
+      // singular points to split it, like the shared one of a near-sonic
+      // strip at high k, has segments tens of units long).
+      for (auto [x0, x1] : sub) {
+        const int pieces =
+            std::max(1, static_cast<int>(std::ceil(2.0 * (x1 - x0) / kMaxContourTurn)));
+        for (int q = 0; q < pieces; ++q)
+          add_panel(a + (x0 + (x1 - x0) * q / pieces) * dir,
+                    a + (x0 + (x1 - x0) * (q + 1) / pieces) * dir, kind);
+      }
     }
   };
   const ContourShape& sh = out.shape;
@@ -839,11 +852,10 @@ bool generic_contour_serves(const CascadeGeometry& g, const FarContour& generic,
 // A_p e^{p r} / (s - p) leaves an integrand the Gauss panels integrate as
 // well as if p were far away; the subtracted part is integrated exactly,
 // panel by panel (log((b - p)/(a - p))), minus what the panels' Gauss rule
-// makes of it. A pole on the wrong side of the generic contour adds its
-// residue, -2 pi i w A_p e^{p r} with w the winding number of the generic
-// contour followed by the reversed own one. False (build the phase's own
-// contour) when a pole lies on a panel or two poles nearly coincide (near
-// resonance, where they meet in a branch point).
+// makes of it. False (build the phase's own contour) when a pole lies
+// between the two contours (its residue can dwarf the integral), on a panel,
+// or close to another pole (near resonance, where they meet in a branch
+// point), or when the shared segment runs right of the phase's own.
 // The shared contour's vertical segment runs at this fraction of eps_max
 // (a phase's own contour at up to 1/2): with the pole corrections every
 // phase can use it, and closer to the axis the integrand, which grows like
@@ -853,41 +865,64 @@ bool generic_contour_serves(const CascadeGeometry& g, const FarContour& generic,
 // 2.3e-3 with 0.5; on the paper's strips 2e-11 (the phases' own contours:
 // up to 2.6e-4 at this rung).
 constexpr double kSharedEpsFraction = 0.1;
+// The pole corrections are used only up to this lambda = k M / beta^2. A
+// random check over the plugin's domain found them wrong (up to 17 relative
+// at the first rung, 3e-5 at the fourth) on strips with lambda 10-40, where
+// the phases' own contours were right to 1e-8; up to 5 (the paper's strips:
+// 1.6-2.4) it found none. Beyond, the phases keep the earlier scheme: the
+// shared contour at eps_max/2 where it serves, else their own.
+constexpr double kCorrectedLambda = 5.0;
 
 bool pole_corrections(const CascadeGeometry& g, const FarContour& generic,
                       const std::vector<Complex>& poles, std::vector<Complex>& coefficient) {
   coefficient.assign(poles.size(), Complex(0.0, 0.0));
   const ContourShape own = contour_shape(g, poles);
-  std::vector<Complex> loop;
+  // The integrand grows like e^{Re s (Q0 e + r)} to the right: a shared
+  // segment right of the phase's own would lose the digits the phase's
+  // poles made it keep (near-sonic strips at high k: K_far wrong by 1e6).
+  if (generic.shape.eps > own.eps) return false;
   if (!(own == generic.shape)) {
+    // A pole between the two contours would need its residue, which can be
+    // far larger than the integral (e^{2 Re p} with Re p = 13 on a near-sonic
+    // strip): the phase's own contour is used instead.
     double far = 1.0;
     for (const Complex& p : poles) far = std::max(far, 2.0 * std::abs(p));
-    loop = contour_corners(g, generic.shape, far);
+    std::vector<Complex> loop = contour_corners(g, generic.shape, far);
     const std::vector<Complex> back = contour_corners(g, own, far);
     loop.insert(loop.end(), back.rbegin(), back.rend());
+    for (const Complex& p : poles)
+      if (winding_number(loop, p) != 0) return false;
   }
   const Complex two_pi_i(0.0, 2.0 * kPi);
   const std::size_t per_panel = generic.s.size() / generic.panel_mid.size();
   for (std::size_t q = 0; q < poles.size(); ++q) {
     const Complex p = poles[q];
-    for (std::size_t o = 0; o < q; ++o)
-      if (std::abs(poles[o] - p) < 1e-3 * std::max(1.0, std::abs(p))) return false;
-    const Complex big_s = root_s(g, p);
-    const Complex slope = g.e - g.beta * g.d * (p + Complex(0.0, g.nu)) / big_s;
-    const Complex a_p = g.beta * big_s / (p + Complex(0.0, g.k)) / (-slope) / two_pi_i;
-    Complex bracket =
-        loop.empty() ? Complex(0.0, 0.0) : -two_pi_i * double(winding_number(loop, p));
+    Complex bracket(0.0, 0.0);
+    bool near = false;
     for (std::size_t i = 0; i < generic.panel_mid.size(); ++i) {
       const Complex mid = generic.panel_mid[i], half = generic.panel_half[i];
       const Complex t = (p - mid) / half;  // the pole in the panel's [-1, 1] coordinate
-      // Beyond Bernstein parameter 8 the 8-node Gauss rule is exact to 1e-14.
+      // Outside the Bernstein ellipse of parameter 8 the Gauss rule's error
+      // is below 1e-14: no correction (which would be rounding noise times
+      // e^{p r}).
       if (std::abs(t.real()) > 8.0 || std::abs(t.imag()) > 8.0) continue;
+      const Complex r = std::sqrt(t - 1.0) * std::sqrt(t + 1.0);
+      if (std::abs(t + r) >= 8.0 && std::abs(t - r) >= 8.0) continue;
       if (std::abs(t.imag()) < 1e-9 && std::abs(t.real()) <= 1.0) return false;
       Complex quadrature(0.0, 0.0);
       for (std::size_t n = i * per_panel; n < (i + 1) * per_panel; ++n)
         quadrature += generic.ds[n] / (generic.s[n] - p);
       bracket += std::log((t - 1.0) / (t + 1.0)) - quadrature;
+      near = true;
     }
+    if (!near) continue;
+    for (std::size_t o = 0; o < q; ++o)
+      if (std::abs(poles[o] - p) < 1e-3 * std::max(1.0, std::abs(p))) return false;
+    // The term is A_p e^{p r}; a pole near a panel lies within a few panel
+    // lengths of the contour, where e^{s r} is of the integrand's size.
+    const Complex big_s = root_s(g, p);
+    const Complex slope = g.e - g.beta * g.d * (p + Complex(0.0, g.nu)) / big_s;
+    const Complex a_p = g.beta * big_s / (p + Complex(0.0, g.k)) / (-slope) / two_pi_i;
     coefficient[q] = a_p * bracket;
   }
   return true;
@@ -1413,13 +1448,15 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
     const std::vector<double>& rc = parts->far_r;
     const int nc = static_cast<int>(rc.size());
     const std::vector<Complex> poles = cascade_poles(g);
+    const bool corrected = g.lambda <= kCorrectedLambda;
     if (res.share_contour && !parts->generic)
-      parts->generic = far_contour(g, res, {}, kSharedEpsFraction);
+      parts->generic = far_contour(g, res, {}, corrected ? kSharedEpsFraction : 0.5);
     std::vector<Complex> weights;
     Eigen::VectorXcd kc(nc);
     std::vector<Complex> correction;
     const bool serves = res.share_contour && generic_contour_serves(g, *parts->generic, poles);
-    if (serves || (res.share_contour && pole_corrections(g, *parts->generic, poles, correction))) {
+    if (serves || (res.share_contour && corrected &&
+                   pole_corrections(g, *parts->generic, poles, correction))) {
       if (parts->far_exp.size() == 0) parts->far_exp = exponential_table(*parts->generic, rc);
       phase_weights(*parts->generic, g.sigma, weights);
       kc = parts->far_exp * Eigen::Map<const Eigen::VectorXcd>(

@@ -810,6 +810,21 @@ int winding_number(const std::vector<Complex>& loop, Complex p) {
   return static_cast<int>(std::lround(turn / (2.0 * kPi)));
 }
 
+// Whether a pole lies between the contours of shapes `a` and `b`: the
+// winding number about it of the closed polygon a, then b reversed.
+bool pole_between(const CascadeGeometry& g, const ContourShape& a, const ContourShape& b,
+                  const std::vector<Complex>& poles) {
+  if (a == b) return false;
+  double far = 1.0;
+  for (const Complex& p : poles) far = std::max(far, 2.0 * std::abs(p));
+  std::vector<Complex> loop = contour_corners(g, a, far);
+  const std::vector<Complex> back = contour_corners(g, b, far);
+  loop.insert(loop.end(), back.rbegin(), back.rend());
+  for (const Complex& p : poles)
+    if (winding_number(loop, p) != 0) return true;
+  return false;
+}
+
 // Whether the phase-free contour (built without any cascade pole) serves a
 // phase whose poles are `poles`: no pole lies between it and the contour
 // built for that phase (the integrals are then equal, by Cauchy), and every
@@ -820,15 +835,7 @@ bool generic_contour_serves(const CascadeGeometry& g, const FarContour& generic,
                             const std::vector<Complex>& poles) {
   if (poles.empty()) return true;
   const ContourShape own = contour_shape(g, poles);
-  if (!(own == generic.shape)) {
-    double far = 1.0;
-    for (const Complex& p : poles) far = std::max(far, 2.0 * std::abs(p));
-    std::vector<Complex> loop = contour_corners(g, generic.shape, far);
-    const std::vector<Complex> back = contour_corners(g, own, far);
-    loop.insert(loop.end(), back.rbegin(), back.rend());
-    for (const Complex& p : poles)
-      if (winding_number(loop, p) != 0) return false;
-  }
+  if (pole_between(g, generic.shape, own, poles)) return false;
   for (std::size_t i = 0; i < generic.panel_mid.size(); ++i) {
     const Complex mid = generic.panel_mid[i], half = generic.panel_half[i];
     const double reach = generic.panel_reach[i];
@@ -881,18 +888,10 @@ bool pole_corrections(const CascadeGeometry& g, const FarContour& generic,
   // segment right of the phase's own would lose the digits the phase's
   // poles made it keep (near-sonic strips at high k: K_far wrong by 1e6).
   if (generic.shape.eps > own.eps) return false;
-  if (!(own == generic.shape)) {
-    // A pole between the two contours would need its residue, which can be
-    // far larger than the integral (e^{2 Re p} with Re p = 13 on a near-sonic
-    // strip): the phase's own contour is used instead.
-    double far = 1.0;
-    for (const Complex& p : poles) far = std::max(far, 2.0 * std::abs(p));
-    std::vector<Complex> loop = contour_corners(g, generic.shape, far);
-    const std::vector<Complex> back = contour_corners(g, own, far);
-    loop.insert(loop.end(), back.rbegin(), back.rend());
-    for (const Complex& p : poles)
-      if (winding_number(loop, p) != 0) return false;
-  }
+  // A pole between the two contours would need its residue, which can be
+  // far larger than the integral (e^{2 Re p} with Re p = 13 on a near-sonic
+  // strip): the phase's own contour is used instead.
+  if (pole_between(g, generic.shape, own, poles)) return false;
   const Complex two_pi_i(0.0, 2.0 * kPi);
   const std::size_t per_panel = generic.s.size() / generic.panel_mid.size();
   for (std::size_t q = 0; q < poles.size(); ++q) {

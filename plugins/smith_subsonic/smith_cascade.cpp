@@ -104,6 +104,18 @@ struct CaseData {
   cd tail_r[2][kTailOrder + 1];
 };
 
+// Taylor coefficients kept per mode and side: enough for |x| < 1/2 to 1e-16.
+constexpr int kTaylorTerms = 15;
+
+// A mode's roots on one side of the chord (downstream: the upper poles, with
+// the reference exponent ref_up_alpha; upstream: the lower ones). Their sum
+// is residue e^{i alpha delta} = e^{i ref_alpha delta} sum_k taylor[k] delta^k.
+struct ModeSide {
+  bool any = false;
+  double reach2 = 0.0;      ///< largest |alpha - ref_alpha|^2 of the roots on this side
+  cd taylor[kTaylorTerms];  ///< sum over the roots of residue (i (alpha - ref_alpha))^k / k!
+};
+
 struct Mode {
   cd alpha[2];
   cd residue[2];
@@ -111,6 +123,7 @@ struct Mode {
   bool active = false;
   bool has_ref = false;
   cd ref_up_alpha, ref_lo_alpha;  // (s - i rho shift) / w of the reference terms
+  ModeSide side[2];               // downstream, upstream
 };
 
 // Power-series helpers on truncated series of length kTailOrder + 2.
@@ -341,6 +354,24 @@ Mode make_mode(const CaseData& q, long j) {
     mode.ref_up_alpha = (s - kI * rho_up * q.shift) * inv_w_up;
     mode.ref_lo_alpha = (s + kI * rho_up * q.shift) * inv_w_lo;
   }
+  if (mode.active) {
+    for (int sd = 0; sd < 2; ++sd) {
+      ModeSide& side = mode.side[sd];
+      const cd ref_alpha =
+          mode.has_ref ? (sd == 0 ? mode.ref_up_alpha : mode.ref_lo_alpha) : cd(0.0);
+      for (int r = 0; r < 2; ++r) {
+        if (mode.upper[r] != (sd == 0)) continue;
+        const cd x = kI * (mode.alpha[r] - ref_alpha);
+        side.any = true;
+        side.reach2 = std::max(side.reach2, std::norm(x));
+        cd c = mode.residue[r];
+        for (int k = 0; k < kTaylorTerms; ++k) {
+          side.taylor[k] += c;
+          c *= x / static_cast<double>(k + 1);
+        }
+      }
+    }
+  }
   return mode;
 }
 
@@ -411,61 +442,6 @@ struct KernelResult {
   double tail_bound;
 };
 
-// exp(i alpha delta), given ref_exp = exp(i ref_alpha delta) for a nearby
-// ref_alpha: the ratio exp(i (alpha - ref_alpha) delta) is a Taylor series
-// when its argument is below 1/2 (truncation below 1e-16 relative), which
-// is cheaper than exp and sincos up to degree 14.
-inline cd exp_near(cd alpha, cd ref_alpha, cd ref_exp, bool has_ref, double delta) {
-  if (has_ref) {
-    // x = i (alpha - ref_alpha) delta
-    const double xr = -(alpha.imag() - ref_alpha.imag()) * delta;
-    const double xi = (alpha.real() - ref_alpha.real()) * delta;
-    const double x2 = xr * xr + xi * xi;
-    if (x2 < 0.25) {
-      // Horner in real arithmetic; the degree n keeps |x|^(n+1) / (n+1)! e^{2|x|}
-      // below 1e-16: 4 below |x| = 1e-3, 6 below 0.03, 8 below 0.1, 12 below
-      // 0.3, else 14.
-      static constexpr double kInvFact[15] = {1.0,
-                                              1.0,
-                                              0.5,
-                                              1.0 / 6.0,
-                                              1.0 / 24.0,
-                                              1.0 / 120.0,
-                                              1.0 / 720.0,
-                                              1.0 / 5040.0,
-                                              1.0 / 40320.0,
-                                              1.0 / 362880.0,
-                                              1.0 / 3628800.0,
-                                              1.0 / 39916800.0,
-                                              1.0 / 479001600.0,
-                                              1.0 / 6227020800.0,
-                                              1.0 / 87178291200.0};
-      const int degree = x2 < 1e-6 ? 4 : x2 < 9e-4 ? 6 : x2 < 1e-2 ? 8 : x2 < 0.09 ? 12 : 14;
-      double pr = kInvFact[degree], pi = 0.0;
-      for (int d = degree - 1; d >= 0; --d) {
-        const double nr = kInvFact[d] + xr * pr - xi * pi;
-        const double ni = xr * pi + xi * pr;
-        pr = nr;
-        pi = ni;
-      }
-      return cd(ref_exp.real() * pr - ref_exp.imag() * pi,
-                ref_exp.real() * pi + ref_exp.imag() * pr);
-    }
-  }
-  return exp_finite(kI * alpha * delta);
-}
-
-// One family of modes on one side of the chord: s = sgn 2 pi (j' + c),
-// j' >= 0, c in (0, 1], poles with A alpha - B' = i rho beta h s S(1/s).
-// Its reference terms are prefactor u^j' sum_p coef[p] / (j' + 1)^p,
-// u = exp(i sgn 2 pi delta / w); their sum is prefactor sum_p coef[p] Li_p(u) / u.
-struct Family {
-  cd u, one_minus_u;
-  cd coef[kTailOrder + 1];
-  cd closed;
-  cd prefactor;  ///< also exp(i ref_alpha delta) of the family's first reference term
-};
-
 // What a family does not owe to the phase: u, the series T_n(delta) and
 // Li_p(u) / u depend on the strip (M, k, geometry) and delta only, so the
 // phases of a strip share them at the interpolants' samples.
@@ -473,6 +449,7 @@ struct FamilyBase {
   cd u, one_minus_u;
   cd t[kTailOrder + 1];
   cd li[kTailOrder + 1];
+  cd shift_factor;  ///< exp(rho shift delta / w): the phase-free part of the prefactor
 };
 
 FamilyBase make_family_base(const CaseData& q, double delta, double sgn, int side) {
@@ -497,143 +474,26 @@ FamilyBase make_family_base(const CaseData& q, double delta, double sgn, int sid
     for (int m = 0; m <= n; ++m) f.t[n] += q.tail_r[side][m] * ex[n - m];
   }
   polylog_over_u(mu, f.u, f.one_minus_u, f.li);
-  return f;
-}
-
-Family make_family(const CaseData& q, const FamilyBase& base, double delta, double sgn, double c,
-                   int side) {
-  Family f;
   const double rho = side == 0 ? 1.0 : -1.0;
-  const cd inv_w = side == 0 ? q.inv_zbar : q.inv_z;
-  f.u = base.u;
-  f.one_minus_u = base.one_minus_u;
-  const cd* t = base.t;
-  // 1 / s^n = (sgn / 2 pi)^n sum_l binom(n + l - 1, l) b^l / (j' + 1)^{n + l}, b = 1 - c.
-  const double b = 1.0 - c;
-  double b_power[kTailOrder + 1];
-  b_power[0] = 1.0;
-  for (int l = 1; l <= kTailOrder; ++l) b_power[l] = b_power[l - 1] * b;
-  f.coef[0] = t[0];
-  for (int pp = 1; pp <= kTailOrder; ++pp) {
-    cd acc = 0.0;
-    double scale = 1.0;  // (sgn / 2 pi)^n
-    for (int n = 1; n <= pp; ++n) {
-      scale *= sgn / kTwoPi;
-      // binom(pp - 1, pp - n) b^(pp - n)
-      double binom = 1.0;
-      for (int l = 0; l < pp - n; ++l) binom = binom * (pp - 1 - l) / (l + 1);
-      acc += t[n] * (scale * binom * b_power[pp - n]);
-    }
-    f.coef[pp] = acc;
-  }
-  cd sum = 0.0;
-  for (int pp = 0; pp <= kTailOrder; ++pp) sum += f.coef[pp] * base.li[pp];
-  f.prefactor = exp_finite(kI * (sgn * kTwoPi * c) * delta * inv_w + rho * q.shift * delta * inv_w);
-  f.closed = f.prefactor * sum;
+  f.shift_factor = exp_finite(rho * q.shift * delta * inv_w);
   return f;
 }
 
 // The two families' bases at delta: j >= j0 (s > 0) and j < 0 (s < 0);
 // downstream poles are the upper ones (rho = sign s), upstream the lower
 // ones (rho = -sign s).
+// Also phase-free: the singular part of G subtracted at delta, and the
+// wake's exp(-i k delta).
 struct SampleBase {
   double delta;
   FamilyBase family[2];
+  cd singular;
+  cd wake_phase;
   const FamilyBase& operator[](int i) const { return family[i]; }
 };
-SampleBase make_sample_base(const CaseData& q, double delta) {
-  const bool downstream = delta > 0.0;
-  return {delta,
-          {make_family_base(q, delta, 1.0, downstream ? 0 : 1),
-           make_family_base(q, delta, -1.0, downstream ? 1 : 0)}};
-}
 
-// G(delta) minus its singular part, for delta != 0.
-KernelResult kernel_smooth(const CaseData& q, ModeTable& modes, double delta, double eps,
-                           long max_modes, const SampleBase& base) {
-  const bool downstream = delta > 0.0;
-  const double a = q.sigma0 / kTwoPi;
-  const double c_pos = q.j0 == 1 ? 1.0 : a;
-  const double c_neg = 1.0 - a;
-  const Family fam[2] = {
-      make_family(q, base[0], delta, 1.0, c_pos, downstream ? 0 : 1),
-      make_family(q, base[1], delta, -1.0, c_neg, downstream ? 1 : 0),
-  };
-  cd closed = fam[0].closed + fam[1].closed;
-  if (downstream) closed += q.wake_residue * std::polar(1.0, -q.k * delta);
-
-  cd remainder = 0.0;
-  double tail_bound = 0.0;
-  for (int side = 0; side < 2; ++side) {
-    const Family& f = fam[side];
-    const cd ratio = f.u;
-    const double ratio2 = std::norm(ratio), eps2 = eps * eps;
-    const double tail_power = kTailOrder;
-    int small_in_row = 0;
-    cd last = 0.0;
-    long count = 0;
-    // exp(i ref_alpha delta) of successive reference terms is geometric with
-    // this ratio; it is recomputed directly every kReanchor terms.
-    constexpr long kReanchor = 32;
-    cd ref_exp = 0.0;
-    bool ref_valid = false;
-    const long first_ref = side == 0 ? q.j0 : 0;  // n of j' = 0
-    for (long n = 0;; ++n) {
-      const long j = side == 0 ? n : -n - 1;
-      const Mode& mode = modes.get(j);
-      cd term = 0.0;
-      cd ref_alpha = 0.0;
-      if (mode.has_ref) {
-        ref_alpha = downstream ? mode.ref_up_alpha : mode.ref_lo_alpha;
-        if (ref_valid && n % kReanchor != 0) {
-          ref_exp *= ratio;
-        } else {
-          // The first reference term's exponent, (s - i rho shift) delta / w with
-          // s = sgn 2 pi c, is the family's prefactor.
-          ref_exp = n == first_ref ? f.prefactor : exp_finite(kI * ref_alpha * delta);
-          ref_valid = true;
-        }
-      } else {
-        ref_valid = false;
-      }
-      if (mode.active) {
-        for (int r = 0; r < 2; ++r) {
-          if (mode.upper[r] == downstream) {
-            term +=
-                mode.residue[r] * exp_near(mode.alpha[r], ref_alpha, ref_exp, mode.has_ref, delta);
-          }
-        }
-      }
-      if (mode.has_ref) {
-        const double inv = 1.0 / static_cast<double>(n - first_ref + 1);
-        cd ref = f.coef[kTailOrder];
-        for (int pp = kTailOrder - 1; pp >= 0; --pp) ref = f.coef[pp] + inv * ref;
-        term -= ref * ref_exp;
-      }
-      remainder += term;
-      last = term;
-      ++count;
-      const double s = q.sigma0 + kTwoPi * static_cast<double>(j);
-      const bool beyond_cut_on = side == 0 ? s > q.cut_on_hi : s < q.cut_on_lo;
-      // Terms decay like ratio^j / j^(kTailOrder + 1). Stop when both the
-      // term and the estimated rest of the series are below eps.
-      const double nd = static_cast<double>(n + 1);
-      const double term2 = std::norm(term);
-      if (beyond_cut_on && n >= 2 && term2 < eps2 &&
-          term2 * ratio2 < eps2 * std::norm(1.0 - ratio + tail_power * ratio / nd)) {
-        if (++small_in_row >= 2) break;
-      } else {
-        small_in_row = 0;
-      }
-      if (count >= max_modes) break;
-    }
-    // Estimate of the rest: exact to leading order for ratio^j / j^(kTailOrder + 1).
-    const double n_last = static_cast<double>(count);
-    const cd tail = last * ratio / (1.0 - ratio + tail_power * ratio / n_last);
-    remainder += tail;
-    tail_bound += abs_finite(last) + abs_finite(tail);
-  }
-  const cd g = downstream ? kI * (closed + remainder) : -kI * (closed + remainder);
+// -beta / (2 pi delta) + sum_p log_coef[p] delta^p log|delta|
+cd singular_kernel(const CaseData& q, double delta) {
   const double log_delta = std::log(std::abs(delta));
   cd singular = -q.beta / (kTwoPi * delta);
   double power = 1.0;
@@ -641,7 +501,328 @@ KernelResult kernel_smooth(const CaseData& q, ModeTable& modes, double delta, do
     singular += q.log_coef[p] * power * log_delta;
     power *= delta;
   }
-  return {g - singular, tail_bound};
+  return singular;
+}
+
+SampleBase make_sample_base(const CaseData& q, double delta) {
+  const bool downstream = delta > 0.0;
+  return {delta,
+          {make_family_base(q, delta, 1.0, downstream ? 0 : 1),
+           make_family_base(q, delta, -1.0, downstream ? 1 : 0)},
+          singular_kernel(q, delta),
+          std::polar(1.0, -q.k * delta)};
+}
+
+// Samples of the kernel are evaluated kLanes at a time: the modes, their
+// poles and residues are shared, and each lane is one delta. The lanes are
+// GCC vector types; the function is cloned for AVX-512 and AVX2 and picked
+// at load time (the default clone runs the same code on SSE2).
+constexpr int kLanes = 8;
+using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
+
+// exp(x) for every lane by a Taylor series of x / 2^k squared k times; the
+// degree and k are chosen for the largest |x| of the lanes, so that the
+// truncation is below 1e-16 relative.
+// `bound` is at least the largest |x|^2 of the lanes.
+[[gnu::always_inline]] inline void exp_lanes(const Lanes& xr, const Lanes& xi, double bound,
+                                             Lanes& er, Lanes& ei) {
+  static constexpr double kInvFact[15] = {1.0,
+                                          1.0,
+                                          0.5,
+                                          1.0 / 6.0,
+                                          1.0 / 24.0,
+                                          1.0 / 120.0,
+                                          1.0 / 720.0,
+                                          1.0 / 5040.0,
+                                          1.0 / 40320.0,
+                                          1.0 / 362880.0,
+                                          1.0 / 3628800.0,
+                                          1.0 / 39916800.0,
+                                          1.0 / 479001600.0,
+                                          1.0 / 6227020800.0,
+                                          1.0 / 87178291200.0};
+  double x2 = bound;
+  int squarings = 0;
+  double scale = 1.0;
+  while (x2 >= 0.25) {
+    x2 *= 0.25;
+    scale *= 0.5;
+    ++squarings;
+  }
+  // The degree n keeps |x|^(n+1) / (n+1)! e^{2|x|} below 1e-16.
+  const int degree = x2 < 1e-6 ? 4 : x2 < 9e-4 ? 6 : x2 < 1e-2 ? 8 : x2 < 0.09 ? 12 : 14;
+  const Lanes sr = xr * scale, si = xi * scale;
+  er = Lanes{} + kInvFact[degree];
+  ei = Lanes{};
+  for (int d = degree - 1; d >= 0; --d) {
+    const Lanes nr = kInvFact[d] + sr * er - si * ei;
+    ei = sr * ei + si * er;
+    er = nr;
+  }
+  for (int k = 0; k < squarings; ++k) {
+    const Lanes nr = er * er - ei * ei;
+    ei = 2.0 * er * ei;
+    er = nr;
+  }
+}
+
+// G(delta) minus its singular part at `lanes` (<= kLanes) samples on one
+// side of delta = 0 (all of the same sign). Inlined into one function per
+// instruction set (below).
+[[gnu::always_inline]] inline void kernel_smooth_lanes_body(const CaseData& q, ModeTable& modes,
+                                                            const double* delta_in, int lanes,
+                                                            double eps, long max_modes,
+                                                            const SampleBase* const* bases,
+                                                            KernelResult* out) {
+  Lanes delta{};
+  for (int l = 0; l < kLanes; ++l) delta[l] = delta_in[std::min(l, lanes - 1)];
+  const bool downstream = delta[0] > 0.0;
+  double max_delta2 = 0.0;
+  for (int l = 0; l < kLanes; ++l) max_delta2 = std::max(max_delta2, delta[l] * delta[l]);
+  Lanes delta_power[kTaylorTerms];
+  delta_power[0] = Lanes{} + 1.0;
+  for (int d = 1; d < kTaylorTerms; ++d) delta_power[d] = delta_power[d - 1] * delta;
+  const SampleBase* base[kLanes];
+  for (int l = 0; l < kLanes; ++l) base[l] = bases[std::min(l, lanes - 1)];
+  // The two families of modes of this side of the chord: s = sgn 2 pi (j' + c),
+  // j' >= 0, c in (0, 1]: j >= j0 (s > 0) and j < 0 (s < 0); downstream poles
+  // are the upper ones (rho = sign s), upstream the lower ones (rho = -sign s).
+  // The reference terms of a family are prefactor u^j' sum_p coef[p] / (j' + 1)^p,
+  // u = exp(i sgn 2 pi delta / w), and their sum is prefactor sum_p coef[p] Li_p(u) / u.
+  const double a = q.sigma0 / kTwoPi;
+  const double c_family[2] = {q.j0 == 1 ? 1.0 : a, 1.0 - a};
+  Lanes closed_r{}, closed_i{}, rem_r{}, rem_i{}, bound{};
+  Lanes fam_ur[2] = {}, fam_ui[2] = {}, coef_r[2][kTailOrder + 1] = {},
+        coef_i[2][kTailOrder + 1] = {};
+  Lanes prefactor_r[2] = {}, prefactor_i[2] = {};
+  for (int f = 0; f < 2; ++f) {
+    const double sgn = f == 0 ? 1.0 : -1.0;
+    const int side = (f == 0) == downstream ? 0 : 1;  // rho = +1 (w = zbar) or -1 (w = z)
+    const cd inv_w = side == 0 ? q.inv_zbar : q.inv_z;
+    Lanes t_r[kTailOrder + 1] = {}, t_i[kTailOrder + 1] = {}, li_r[kTailOrder + 1] = {},
+                           li_i[kTailOrder + 1] = {};
+    Lanes shift_r{}, shift_i{};
+    for (int l = 0; l < kLanes; ++l) {
+      const FamilyBase& fb = base[l]->family[f];
+      fam_ur[f][l] = fb.u.real();
+      fam_ui[f][l] = fb.u.imag();
+      for (int p = 0; p <= kTailOrder; ++p) {
+        t_r[p][l] = fb.t[p].real();
+        t_i[p][l] = fb.t[p].imag();
+        li_r[p][l] = fb.li[p].real();
+        li_i[p][l] = fb.li[p].imag();
+      }
+      shift_r[l] = fb.shift_factor.real();
+      shift_i[l] = fb.shift_factor.imag();
+    }
+    // 1 / s^n = (sgn / 2 pi)^n sum_l binom(n + l - 1, l) b^l / (j' + 1)^{n + l}, b = 1 - c,
+    // so coef[p] = sum_{n=1}^{p} T_n (sgn / 2 pi)^n binom(p - 1, p - n) b^(p - n).
+    const double b = 1.0 - c_family[f];
+    coef_r[f][0] = t_r[0];
+    coef_i[f][0] = t_i[0];
+    for (int pp = 1; pp <= kTailOrder; ++pp) {
+      Lanes acc_r{}, acc_i{};
+      double scale = 1.0;  // (sgn / 2 pi)^n
+      for (int n = 1; n <= pp; ++n) {
+        scale *= sgn / kTwoPi;
+        double weight = scale;  // times binom(pp - 1, pp - n) b^(pp - n)
+        for (int l = 0; l < pp - n; ++l) weight = weight * (pp - 1 - l) / (l + 1) * b;
+        acc_r += weight * t_r[n];
+        acc_i += weight * t_i[n];
+      }
+      coef_r[f][pp] = acc_r;
+      coef_i[f][pp] = acc_i;
+    }
+    // prefactor = exp(i sgn 2 pi c delta / w) exp(rho shift delta / w)
+    const double turn = sgn * kTwoPi * c_family[f];
+    Lanes er, ei;
+    exp_lanes(-turn * inv_w.imag() * delta, turn * inv_w.real() * delta,
+              turn * turn * std::norm(inv_w) * max_delta2, er, ei);
+    prefactor_r[f] = er * shift_r - ei * shift_i;
+    prefactor_i[f] = er * shift_i + ei * shift_r;
+    Lanes sum_r{}, sum_i{};
+    for (int p = 0; p <= kTailOrder; ++p) {
+      sum_r += coef_r[f][p] * li_r[p] - coef_i[f][p] * li_i[p];
+      sum_i += coef_r[f][p] * li_i[p] + coef_i[f][p] * li_r[p];
+    }
+    closed_r += prefactor_r[f] * sum_r - prefactor_i[f] * sum_i;
+    closed_i += prefactor_r[f] * sum_i + prefactor_i[f] * sum_r;
+  }
+  if (downstream) {
+    const double wr = q.wake_residue.real(), wi = q.wake_residue.imag();
+    for (int l = 0; l < kLanes; ++l) {
+      const cd phase = base[l]->wake_phase;
+      closed_r[l] += wr * phase.real() - wi * phase.imag();
+      closed_i[l] += wr * phase.imag() + wi * phase.real();
+    }
+  }
+  const double eps2 = eps * eps;
+  constexpr double kTailPower = kTailOrder;
+  const Lanes zero{}, one = zero + 1.0;
+  for (int side = 0; side < 2; ++side) {  // the family
+    const Lanes ur = fam_ur[side], ui = fam_ui[side];
+    const Lanes* cr = coef_r[side];
+    const Lanes* ci = coef_i[side];
+    const Lanes ratio2 = ur * ur + ui * ui;
+    Lanes ref_r{}, ref_i{}, last_r{}, last_i{}, sum_r{}, sum_i{}, count{}, small_in_row{};
+    Lanes running = one;
+    // exp(i ref_alpha delta) of successive reference terms is geometric with
+    // ratio u; it is recomputed directly every kReanchor terms.
+    constexpr long kReanchor = 32;
+    bool ref_valid = false;
+    const long first_ref = side == 0 ? q.j0 : 0;  // n of j' = 0
+    for (long n = 0;; ++n) {
+      const long j = side == 0 ? n : -n - 1;
+      const Mode& mode = modes.get(j);
+      Lanes term_r{}, term_i{};
+      cd ref_alpha = 0.0;
+      if (mode.has_ref) {
+        ref_alpha = downstream ? mode.ref_up_alpha : mode.ref_lo_alpha;
+        if (ref_valid && n % kReanchor != 0) {
+          const Lanes nr = ref_r * ur - ref_i * ui;
+          ref_i = ref_r * ui + ref_i * ur;
+          ref_r = nr;
+        } else {
+          // The first reference term's exponent, (s - i rho shift) delta / w with
+          // s = sgn 2 pi c, is the family's prefactor.
+          if (n == first_ref) {
+            ref_r = prefactor_r[side];
+            ref_i = prefactor_i[side];
+          } else {
+            for (int l = 0; l < kLanes; ++l) {
+              const cd anchor = exp_finite(kI * ref_alpha * delta[l]);
+              ref_r[l] = anchor.real();
+              ref_i[l] = anchor.imag();
+            }
+          }
+          ref_valid = true;
+        }
+      } else {
+        ref_valid = false;
+      }
+      const ModeSide& here = mode.side[downstream ? 0 : 1];
+      const double x2 = here.reach2 * max_delta2;
+      if (here.any && x2 < 0.25) {
+        // sum_k taylor[k] delta^k: the degree keeps |x|^(n+1) / (n+1)! e^{2|x|}
+        // below 1e-16.
+        const int degree = x2 < 1e-6 ? 4 : x2 < 9e-4 ? 6 : x2 < 1e-2 ? 8 : x2 < 0.09 ? 12 : 14;
+        Lanes er = zero + here.taylor[0].real(), ei = zero + here.taylor[0].imag();
+        for (int d = 1; d <= degree; ++d) {
+          er += here.taylor[d].real() * delta_power[d];
+          ei += here.taylor[d].imag() * delta_power[d];
+        }
+        if (mode.has_ref) {
+          term_r = ref_r * er - ref_i * ei;
+          term_i = ref_r * ei + ref_i * er;
+        } else {
+          term_r = er;
+          term_i = ei;
+        }
+      } else if (here.any) {
+        for (int r = 0; r < 2; ++r) {
+          if (mode.upper[r] != downstream) continue;
+          // exp(i alpha delta) = exp(i ref_alpha delta) exp(i (alpha - ref_alpha) delta)
+          const cd d_alpha = mode.has_ref ? mode.alpha[r] - ref_alpha : mode.alpha[r];
+          Lanes er, ei;
+          exp_lanes(-d_alpha.imag() * delta, d_alpha.real() * delta,
+                    std::norm(d_alpha) * max_delta2, er, ei);
+          if (mode.has_ref) {
+            const Lanes vr = ref_r * er - ref_i * ei;
+            ei = ref_r * ei + ref_i * er;
+            er = vr;
+          }
+          const double rr = mode.residue[r].real(), ri = mode.residue[r].imag();
+          term_r += rr * er - ri * ei;
+          term_i += rr * ei + ri * er;
+        }
+      }
+      if (mode.has_ref) {
+        const double inv = 1.0 / static_cast<double>(n - first_ref + 1);
+        Lanes pr = cr[kTailOrder], pi = ci[kTailOrder];
+        for (int p = kTailOrder - 1; p >= 0; --p) {
+          pr = cr[p] + inv * pr;
+          pi = ci[p] + inv * pi;
+        }
+        term_r -= pr * ref_r - pi * ref_i;
+        term_i -= pr * ref_i + pi * ref_r;
+      }
+      // Lanes that have converged keep their sums.
+      sum_r += running * term_r;
+      sum_i += running * term_i;
+      last_r += running * (term_r - last_r);
+      last_i += running * (term_i - last_i);
+      count += running;
+      // Terms decay like u^j / j^(kTailOrder + 1). Stop when both the term
+      // and the estimated rest of the series are below eps, twice in a row.
+      const double s = q.sigma0 + kTwoPi * static_cast<double>(j);
+      const bool beyond_cut_on = side == 0 ? s > q.cut_on_hi : s < q.cut_on_lo;
+      if (beyond_cut_on && n >= 2) {
+        const double weight = kTailPower / static_cast<double>(n + 1);
+        const Lanes term2 = term_r * term_r + term_i * term_i;
+        const Lanes dr = 1.0 - ur + weight * ur;
+        const Lanes di = weight * ui - ui;
+        // term2 < eps2 and term2 ratio2 < eps2 dd in one comparison: GCC 12
+        // turns combined lane masks into scalar code.
+        const Lanes dd = dr * dr + di * di;
+        const Lanes larger = ratio2 > dd ? ratio2 : dd;
+        small_in_row = term2 * larger < eps2 * dd ? small_in_row + 1.0 : zero;
+      } else {
+        small_in_row = zero;
+      }
+      running = small_in_row >= 2.0 ? zero : running;
+      double any = 0.0;
+      for (int l = 0; l < kLanes; ++l) any += running[l];
+      // Every running lane has summed n + 1 terms.
+      if (any == 0.0 || n + 1 >= max_modes) break;
+    }
+    // Estimate of the rest: exact to leading order for u^j / j^(kTailOrder + 1).
+    for (int l = 0; l < kLanes; ++l) {
+      const cd u(ur[l], ui[l]), last(last_r[l], last_i[l]);
+      const cd tail = last * u / (1.0 - u + kTailPower * u / count[l]);
+      rem_r[l] += sum_r[l] + tail.real();
+      rem_i[l] += sum_i[l] + tail.imag();
+      bound[l] += abs_finite(last) + abs_finite(tail);
+    }
+  }
+  for (int l = 0; l < lanes; ++l) {
+    const cd total(closed_r[l] + rem_r[l], closed_i[l] + rem_i[l]);
+    const cd g = downstream ? kI * total : -kI * total;
+    out[l] = {g - base[l]->singular, bound[l]};
+  }
+}
+
+// The same code for AVX-512 (one vector register per Lanes) and for the
+// baseline instruction set, chosen once at run time. (GCC's target_clones
+// would lower the lane comparisons to scalar code in every clone.)
+[[gnu::target("arch=x86-64-v4")]] void kernel_smooth_lanes_avx512(
+    const CaseData& q, ModeTable& modes, const double* delta, int lanes, double eps, long max_modes,
+    const SampleBase* const* bases, KernelResult* out) {
+  kernel_smooth_lanes_body(q, modes, delta, lanes, eps, max_modes, bases, out);
+}
+void kernel_smooth_lanes_baseline(const CaseData& q, ModeTable& modes, const double* delta,
+                                  int lanes, double eps, long max_modes,
+                                  const SampleBase* const* bases, KernelResult* out) {
+  kernel_smooth_lanes_body(q, modes, delta, lanes, eps, max_modes, bases, out);
+}
+void kernel_smooth_lanes(const CaseData& q, ModeTable& modes, const double* delta, int lanes,
+                         double eps, long max_modes, const SampleBase* const* bases,
+                         KernelResult* out) {
+  static const auto implementation = [] {
+    __builtin_cpu_init();
+    const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+                        __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw") &&
+                        __builtin_cpu_supports("avx512cd");
+    return avx512 ? &kernel_smooth_lanes_avx512 : &kernel_smooth_lanes_baseline;
+  }();
+  implementation(q, modes, delta, lanes, eps, max_modes, bases, out);
+}
+
+KernelResult kernel_smooth(const CaseData& q, ModeTable& modes, double delta, double eps,
+                           long max_modes, const SampleBase& base) {
+  const SampleBase* bases[1] = {&base};
+  KernelResult out;
+  kernel_smooth_lanes(q, modes, &delta, 1, eps, max_modes, bases, &out);
+  return out;
 }
 
 // Chebyshev interpolant of G_smooth on one side of delta = 0, on
@@ -660,6 +841,9 @@ class KernelInterpolant {
     tail_bound_ = 0.0;
     for (int m = 16;; m *= 2) {
       std::vector<cd> next(static_cast<std::size_t>(m + 1));
+      std::vector<int> fresh;
+      std::vector<double> deltas;
+      std::vector<std::size_t> slots;
       for (int i = 0; i <= m; ++i) {
         if (!values.empty() && i % 2 == 0) {
           next[i] = values[i / 2];
@@ -670,9 +854,20 @@ class KernelInterpolant {
         // The samples come in the same order for every phase of a strip.
         if (visited == bases.size()) bases.push_back(make_sample_base(q, delta));
         if (bases[visited].delta != delta) bases[visited] = make_sample_base(q, delta);
-        const KernelResult kr = kernel_smooth(q, modes, delta, eps, max_modes, bases[visited++]);
-        next[i] = kr.value;
-        tail_bound_ = std::max(tail_bound_, kr.tail_bound);
+        fresh.push_back(i);
+        deltas.push_back(delta);
+        slots.push_back(visited++);
+      }
+      for (std::size_t b = 0; b < fresh.size(); b += kLanes) {
+        const int lanes = static_cast<int>(std::min<std::size_t>(kLanes, fresh.size() - b));
+        const SampleBase* lane_bases[kLanes];
+        for (int l = 0; l < lanes; ++l) lane_bases[l] = &bases[slots[b + l]];
+        KernelResult kr[kLanes];
+        kernel_smooth_lanes(q, modes, deltas.data() + b, lanes, eps, max_modes, lane_bases, kr);
+        for (int l = 0; l < lanes; ++l) {
+          next[fresh[b + l]] = kr[l].value;
+          tail_bound_ = std::max(tail_bound_, kr[l].tail_bound);
+        }
       }
       values = std::move(next);
       samples_ = values;
@@ -970,13 +1165,7 @@ std::complex<double> SmithCascade::kernel(const AeroCase& c, double delta, doubl
   const CaseData q = make_case_data(c);
   ModeTable modes(q);
   const KernelResult kr = kernel_smooth(q, modes, delta, eps, 10000000, make_sample_base(q, delta));
-  cd singular = -q.beta / (kTwoPi * delta);
-  double power = 1.0;
-  for (int p = 0; p < q.log_terms; ++p) {
-    singular += q.log_coef[p] * power * std::log(std::abs(delta));
-    power *= delta;
-  }
-  return kr.value + singular;
+  return kr.value + singular_kernel(q, delta);
 }
 
 std::string SmithCascade::check(const AeroCase& c) {

@@ -804,16 +804,17 @@ void kernel_smooth_lanes_baseline(const CaseData& q, ModeTable& modes, const dou
                                   const SampleBase* const* bases, KernelResult* out) {
   kernel_smooth_lanes_body(q, modes, delta, lanes, eps, max_modes, bases, out);
 }
+bool has_avx512() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+         __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw") &&
+         __builtin_cpu_supports("avx512cd");
+}
 void kernel_smooth_lanes(const CaseData& q, ModeTable& modes, const double* delta, int lanes,
                          double eps, long max_modes, const SampleBase* const* bases,
                          KernelResult* out) {
-  static const auto implementation = [] {
-    __builtin_cpu_init();
-    const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-                        __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw") &&
-                        __builtin_cpu_supports("avx512cd");
-    return avx512 ? &kernel_smooth_lanes_avx512 : &kernel_smooth_lanes_baseline;
-  }();
+  static const auto implementation =
+      has_avx512() ? &kernel_smooth_lanes_avx512 : &kernel_smooth_lanes_baseline;
   implementation(q, modes, delta, lanes, eps, max_modes, bases, out);
 }
 
@@ -823,6 +824,117 @@ KernelResult kernel_smooth(const CaseData& q, ModeTable& modes, double delta, do
   KernelResult out;
   kernel_smooth_lanes(q, modes, &delta, 1, eps, max_modes, bases, &out);
   return out;
+}
+
+// cos(pi i / m), i = 0..m (Chebyshev-Lobatto points), per thread.
+const std::vector<double>& lobatto_points(int m) {
+  thread_local std::map<int, std::vector<double>> cache;
+  std::vector<double>& points = cache[m];
+  if (points.empty()) {
+    points.resize(static_cast<std::size_t>(m + 1));
+    for (int i = 0; i <= m; ++i) points[static_cast<std::size_t>(i)] = std::cos(kPi * i / m);
+  }
+  return points;
+}
+
+// The (m + 1) x (m + 1) matrix, row-major, that maps values at the Lobatto
+// points to Chebyshev coefficients: a_n = (2/m) sum'' f_i cos(pi n i / m)
+// (a_0 and a_m halved), per thread.
+const std::vector<double>& chebyshev_transform(int m) {
+  thread_local std::map<int, std::vector<double>> cache;
+  std::vector<double>& matrix = cache[m];
+  if (matrix.empty()) {
+    const std::size_t size = static_cast<std::size_t>(m + 1);
+    matrix.resize(size * size);
+    for (int n = 0; n <= m; ++n) {
+      const double outer = ((n == 0 || n == m) ? 1.0 : 2.0) / static_cast<double>(m);
+      for (int i = 0; i <= m; ++i) {
+        const double inner = (i == 0 || i == m) ? 0.5 : 1.0;
+        const long turn = (static_cast<long>(n) * i) % (2 * m);
+        matrix[static_cast<std::size_t>(n) * size + static_cast<std::size_t>(i)] =
+            outer * inner * std::cos(kPi * static_cast<double>(turn) / m);
+      }
+    }
+  }
+  return matrix;
+}
+
+// sum_n coef[n] T_n(u) at `count` points u (Clenshaw), kLanes x kBlocks at a
+// time so that the recurrences overlap; inlined per instruction set below.
+[[gnu::always_inline]] inline void chebyshev_sum_body(const double* coef_r, const double* coef_i,
+                                                      int degree, const double* u, double* out_r,
+                                                      double* out_i, std::size_t count) {
+  constexpr std::size_t kBlocks = 4, kStep = kBlocks * kLanes;
+  for (std::size_t start = 0; start < count; start += kStep) {
+    Lanes x[kBlocks] = {}, b1r[kBlocks] = {}, b1i[kBlocks] = {}, b2r[kBlocks] = {},
+          b2i[kBlocks] = {};
+    for (std::size_t b = 0; b < kBlocks; ++b) {
+      for (std::size_t l = 0; l < kLanes; ++l) {
+        const std::size_t index = start + b * kLanes + l;
+        x[b][l] = index < count ? u[index] : 0.0;
+      }
+    }
+    for (int n = degree; n >= 1; --n) {
+      const double cr = coef_r[n], ci = coef_i[n];
+      for (std::size_t b = 0; b < kBlocks; ++b) {
+        const Lanes two_x = x[b] + x[b];
+        const Lanes next_r = cr + two_x * b1r[b] - b2r[b];
+        const Lanes next_i = ci + two_x * b1i[b] - b2i[b];
+        b2r[b] = b1r[b];
+        b2i[b] = b1i[b];
+        b1r[b] = next_r;
+        b1i[b] = next_i;
+      }
+    }
+    for (std::size_t b = 0; b < kBlocks; ++b) {
+      const Lanes sum_r = coef_r[0] + x[b] * b1r[b] - b2r[b];
+      const Lanes sum_i = coef_i[0] + x[b] * b1i[b] - b2i[b];
+      for (std::size_t l = 0; l < kLanes; ++l) {
+        const std::size_t index = start + b * kLanes + l;
+        if (index < count) {
+          out_r[index] = sum_r[l];
+          out_i[index] = sum_i[l];
+        }
+      }
+    }
+  }
+}
+[[gnu::target("arch=x86-64-v4")]] void chebyshev_sum_avx512(const double* coef_r,
+                                                            const double* coef_i, int degree,
+                                                            const double* u, double* out_r,
+                                                            double* out_i, std::size_t count) {
+  chebyshev_sum_body(coef_r, coef_i, degree, u, out_r, out_i, count);
+}
+void chebyshev_sum_baseline(const double* coef_r, const double* coef_i, int degree, const double* u,
+                            double* out_r, double* out_i, std::size_t count) {
+  chebyshev_sum_body(coef_r, coef_i, degree, u, out_r, out_i, count);
+}
+void chebyshev_sum(const double* coef_r, const double* coef_i, int degree, const double* u,
+                   double* out_r, double* out_i, std::size_t count) {
+  static const auto implementation = has_avx512() ? &chebyshev_sum_avx512 : &chebyshev_sum_baseline;
+  implementation(coef_r, coef_i, degree, u, out_r, out_i, count);
+}
+
+// The degree at which the Chebyshev coefficients of G_smooth on [lo, 2]
+// (and [-2, -lo]) are expected to fall below eps. They fall like rho^-n,
+// rho the Bernstein parameter of the nearest singularity: the kernel is
+// singular at the Prandtl-Glauert images n (e +- i beta h) of the
+// neighbouring blades (the points where a family's u = 1, sec. 2). The
+// factor 0.92 is the observed ratio of the needed to this estimated degree
+// on the paper's strips (0.86-0.94); a low guess only costs one doubling.
+int predicted_degree(const CaseData& q, double lo, double eps) {
+  double rho = std::numeric_limits<double>::infinity();
+  for (int n = 1; n <= 2; ++n) {
+    for (double re_sign : {1.0, -1.0}) {
+      const cd image(re_sign * n * q.e, n * q.beta * q.h);
+      const cd z = (2.0 * image - (2.0 + lo)) / (2.0 - lo);
+      const cd root = std::sqrt(z * z - 1.0);
+      rho = std::min(rho, std::max(std::abs(z + root), std::abs(z - root)));
+    }
+  }
+  if (!(rho > 1.0 + 1e-3)) return 512;
+  const double degree = 0.92 * std::log(1.0 / eps) / std::log(rho);
+  return static_cast<int>(std::clamp(degree, 8.0, 512.0));
 }
 
 // Chebyshev interpolant of G_smooth on one side of delta = 0, on
@@ -836,10 +948,13 @@ class KernelInterpolant {
     std::vector<SampleBase>& bases = strip_bases(q, sign, lo);
     std::size_t visited = 0;
     // Chebyshev-Lobatto points u_i = cos(pi i / m): doubling m keeps the
-    // kernel values already computed (every second point).
+    // kernel values already computed (every second point). The first m is
+    // half the predicted degree, so the prediction is usually the second.
     std::vector<cd> values;
     tail_bound_ = 0.0;
-    for (int m = 16;; m *= 2) {
+    const int first = 4 * std::max(2, (predicted_degree(q, lo, eps) + 7) / 8);
+    for (int m = first;; m *= 2) {
+      const std::vector<double>& points = lobatto_points(m);
       std::vector<cd> next(static_cast<std::size_t>(m + 1));
       std::vector<int> fresh;
       std::vector<double> deltas;
@@ -849,8 +964,7 @@ class KernelInterpolant {
           next[i] = values[i / 2];
           continue;
         }
-        const double u = std::cos(kPi * i / m);
-        const double delta = sign_ * to_delta(u);
+        const double delta = sign_ * to_delta(points[static_cast<std::size_t>(i)]);
         // The samples come in the same order for every phase of a strip.
         if (visited == bases.size()) bases.push_back(make_sample_base(q, delta));
         if (bases[visited].delta != delta) bases[visited] = make_sample_base(q, delta);
@@ -870,14 +984,11 @@ class KernelInterpolant {
         }
       }
       values = std::move(next);
-      samples_ = values;
-      // The convergence test needs only the four highest coefficients; the
-      // whole series (for Clenshaw) is made on demand.
       degree_ = m;
       // a_{m-r} = (2/m) sum'' f_i (-1)^i T_r(u_i), r = 0..3 (a_m halved).
       cd top[4] = {0.0, 0.0, 0.0, 0.0};
       for (int i = 0; i <= m; ++i) {
-        const double u = std::cos(kPi * i / m);
+        const double u = points[static_cast<std::size_t>(i)];
         const double weight = ((i % 2) ? -1.0 : 1.0) * ((i == 0 || i == m) ? 0.5 : 1.0);
         const double t[4] = {1.0, u, 2.0 * u * u - 1.0, (4.0 * u * u - 3.0) * u};
         for (int r = 0; r < 4; ++r) top[r] += values[i] * (weight * t[r]);
@@ -888,75 +999,39 @@ class KernelInterpolant {
       interp_error_ = 4.0 * last;
       if (last < eps || m >= 1024) break;
     }
-  }
-  cd operator()(double delta) const {
-    const std::vector<cd>& coef = series();
-    const double u = to_u(sign_ * delta);
-    cd b1 = 0.0, b2 = 0.0;  // Clenshaw
-    for (std::size_t n = coef.size() - 1; n >= 1; --n) {
-      const cd b0 = coef[n] + 2.0 * u * b1 - b2;
-      b2 = b1;
-      b1 = b0;
+    // The whole series, for the Clenshaw sums.
+    const std::size_t size = static_cast<std::size_t>(degree_ + 1);
+    const std::vector<double>& transform = chebyshev_transform(degree_);
+    coef_r_.assign(size, 0.0);
+    coef_i_.assign(size, 0.0);
+    for (std::size_t n = 0; n < size; ++n) {
+      const double* row = transform.data() + n * size;
+      double acc_r = 0.0, acc_i = 0.0;
+      for (std::size_t i = 0; i < size; ++i) {
+        acc_r += row[i] * values[i].real();
+        acc_i += row[i] * values[i].imag();
+      }
+      coef_r_[n] = acc_r;
+      coef_i_[n] = acc_i;
     }
-    return coef[0] + u * b1 - b2;
   }
   double error() const { return interp_error_ + tail_bound_; }
-  // The same as operator() at `count` points, interleaved so that the
-  // independent Clenshaw recurrences overlap (identical arithmetic).
-  void evaluate_many(const double* delta, cd* out, std::size_t count) const {
-    constexpr std::size_t kLanes = 4;
-    const std::vector<cd>& coef = series();
-    const std::size_t top = coef.size() - 1;
-    for (std::size_t start = 0; start < count; start += kLanes) {
-      const std::size_t lanes = std::min(kLanes, count - start);
-      double u[kLanes], b1r[kLanes], b1i[kLanes], b2r[kLanes], b2i[kLanes];
-      for (std::size_t l = 0; l < kLanes; ++l) {
-        u[l] = to_u(sign_ * delta[start + std::min(l, lanes - 1)]);
-        b1r[l] = b1i[l] = b2r[l] = b2i[l] = 0.0;
-      }
-      for (std::size_t n = top; n >= 1; --n) {
-        const double cr = coef[n].real(), ci = coef[n].imag();
-        for (std::size_t l = 0; l < kLanes; ++l) {
-          const double two_u = 2.0 * u[l];
-          const double b0r = cr + two_u * b1r[l] - b2r[l];
-          const double b0i = ci + two_u * b1i[l] - b2i[l];
-          b2r[l] = b1r[l];
-          b2i[l] = b1i[l];
-          b1r[l] = b0r;
-          b1i[l] = b0i;
-        }
-      }
-      for (std::size_t l = 0; l < lanes; ++l) {
-        out[start + l] =
-            cd(coef[0].real() + u[l] * b1r[l] - b2r[l], coef[0].imag() + u[l] * b1i[l] - b2i[l]);
-      }
-    }
+  /// The interpolant at `count` points |delta| = to_delta(u) given by their u.
+  void evaluate_many(const double* u, double* out_r, double* out_i, std::size_t count) const {
+    chebyshev_sum(coef_r_.data(), coef_i_.data(), degree_, u, out_r, out_i, count);
   }
-
-  /// Kernel values at the Lobatto points cos(pi i / degree), i = 0..degree.
-  const std::vector<cd>& samples() const { return samples_; }
+  cd operator()(double delta) const {
+    const double u = to_u(sign_ * delta);
+    double re = 0.0, im = 0.0;
+    evaluate_many(&u, &re, &im, 1);
+    return {re, im};
+  }
   int degree() const { return degree_; }
   double lo() const { return lo_; }
+  double to_u(double abs_delta) const { return 2.0 * (abs_delta - lo_) / (2.0 - lo_) - 1.0; }
 
  private:
-  // a_n = (2/m) sum'' f_i cos(pi n i / m), a_0 and a_m halved.
-  cd coefficient(int n) const {
-    const int m = degree_;
-    const std::vector<cd>& f = samples_;
-    cd acc = 0.5 * (f[0] + ((n % 2) ? -f[m] : f[m]));
-    for (int i = 1; i < m; ++i)
-      acc += f[i] * std::cos(kPi * static_cast<double>((static_cast<long>(n) * i) % (2 * m)) / m);
-    return acc * ((n == 0 || n == m) ? 1.0 : 2.0) / static_cast<double>(m);
-  }
-  const std::vector<cd>& series() const {
-    if (coef_.empty()) {
-      coef_.resize(static_cast<std::size_t>(degree_ + 1));
-      for (int n = 0; n <= degree_; ++n) coef_[n] = coefficient(n);
-    }
-    return coef_;
-  }
   double to_delta(double u) const { return lo_ + 0.5 * (2.0 - lo_) * (1.0 + u); }
-  double to_u(double delta) const { return 2.0 * (delta - lo_) / (2.0 - lo_) - 1.0; }
   // The family bases of one strip and side, kept per thread for its other
   // phases (the framework evaluates the phases of a strip together).
   static std::vector<SampleBase>& strip_bases(const CaseData& q, double sign, double lo) {
@@ -974,8 +1049,7 @@ class KernelInterpolant {
     return cache.back().bases;
   }
   double sign_, lo_;
-  mutable std::vector<cd> coef_;  // Chebyshev series, made by series() when first needed
-  std::vector<cd> samples_;
+  std::vector<double> coef_r_, coef_i_;  // Chebyshev series
   int degree_ = 0;
   double interp_error_ = 0.0, tail_bound_ = 0.0;
 };
@@ -991,71 +1065,6 @@ double chebyshev_w(int n, double x) {
 }
 
 }  // namespace
-
-// For a grid and an interpolant degree m on [lo, 2] (and [-2, -lo]): the
-// barycentric weights that map the m + 1 Lobatto samples of each side to the
-// kernel at the grid's node differences x_i - t_j of that side. The grids and
-// the range lo are fixed, so these real matrices are made once; a solve then
-// needs one matrix product per side instead of a Clenshaw sum per entry.
-struct SmithCascade::InterpolationTables {
-  struct Side {
-    std::vector<std::size_t> entries;  ///< ij of the differences on this side
-    /// entries x (m + 1), row-major: each entry is a dot product with the samples
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> weights;
-  };
-  struct Table {
-    std::once_flag made;
-    Side side[2];  ///< downstream (x_i > t_j), upstream
-  };
-  static constexpr int kDegrees = 5;                ///< m = 16, 32, ..., 256
-  std::vector<std::array<Table, kDegrees>> tables;  ///< per grid of <= 32 points
-
-  static int slot(int m) {
-    for (int d = 0, mm = 16; d < kDegrees; ++d, mm *= 2)
-      if (mm == m) return d;
-    return -1;
-  }
-  Table* find(std::size_t grid_index, int m) {
-    const int d = slot(m);
-    if (d < 0 || grid_index >= tables.size()) return nullptr;
-    return &tables[grid_index][static_cast<std::size_t>(d)];
-  }
-  static void make(Table& table, const Grid& grid, int m, double lo) {
-    const int n = grid.n;
-    for (int sd = 0; sd < 2; ++sd) {
-      Side& side = table.side[sd];
-      for (int ij = 0; ij < n * n; ++ij) {
-        const double delta = grid.x[ij / n] - grid.t[ij % n];
-        if ((delta > 0.0) == (sd == 0)) side.entries.push_back(static_cast<std::size_t>(ij));
-      }
-      side.weights.resize(static_cast<Eigen::Index>(side.entries.size()), m + 1);
-      for (std::size_t e = 0; e < side.entries.size(); ++e) {
-        const int ij = static_cast<int>(side.entries[e]);
-        const double delta = std::abs(grid.x[ij / n] - grid.t[ij % n]);
-        const double u = 2.0 * (delta - lo) / (2.0 - lo) - 1.0;
-        double den = 0.0;
-        int exact = -1;
-        for (int i = 0; i <= m && exact < 0; ++i) {
-          const double du = u - std::cos(kPi * i / m);
-          if (du == 0.0) exact = i;
-        }
-        const auto row = static_cast<Eigen::Index>(e);
-        if (exact >= 0) {
-          side.weights.row(row).setZero();
-          side.weights(row, exact) = 1.0;
-          continue;
-        }
-        for (int i = 0; i <= m; ++i) {
-          const double wi = ((i % 2) ? -1.0 : 1.0) * ((i == 0 || i == m) ? 0.5 : 1.0);
-          const double f = wi / (u - std::cos(kPi * i / m));
-          side.weights(row, i) = f;
-          den += f;
-        }
-        side.weights.row(row) /= den;
-      }
-    }
-  }
-};
 
 SmithCascade::Grid SmithCascade::make_grid(int n) {
   Grid grid;
@@ -1136,10 +1145,6 @@ SmithCascade::SmithCascade(SmithOptions options) : options_(options) {
     grids_.push_back(make_grid(n));
   }
   if (grids_.size() < 2) throw DomainError("smith_subsonic: max_points must be at least 12");
-  tables_ = std::make_shared<InterpolationTables>();
-  std::size_t small = 0;
-  while (small < grids_.size() && grids_[small].n <= 32) ++small;
-  tables_->tables = std::vector<std::array<InterpolationTables::Table, 5>>(small);
   // One interpolation range serves every grid up to 32 points.
   covered_by_small_grids_ = 2.0;
   for (const Grid& g : grids_) {
@@ -1149,6 +1154,14 @@ SmithCascade::SmithCascade(SmithOptions options) : options_(options) {
     }
     closest_node_difference_.push_back(closest);
     if (g.n <= 32) covered_by_small_grids_ = std::min(covered_by_small_grids_, closest);
+    GridSides sides;
+    for (int ij = 0; ij < g.n * g.n; ++ij) {
+      const double delta = g.x[ij / g.n] - g.t[ij % g.n];
+      const int sd = delta > 0.0 ? 0 : 1;
+      sides.entries[sd].push_back(static_cast<std::size_t>(ij));
+      sides.abs_delta[sd].push_back(std::abs(delta));
+    }
+    grid_sides_.push_back(std::move(sides));
   }
 }
 
@@ -1281,54 +1294,23 @@ SmithCascade::Solution SmithCascade::solve(const AeroCase& c, const Grid& grid,
   Eigen::MatrixXcd matrix(n, n);
   Solution sol;
   const std::size_t nn = static_cast<std::size_t>(n * n);
-  // G_smooth at all x_i - t_j: through the barycentric tables where the
-  // interpolants span the fixed range of the small grids, else by Clenshaw.
+  // G_smooth at all x_i - t_j, side by side of delta = 0.
   std::vector<double> re(nn), im(nn);
   const std::size_t grid_index = static_cast<std::size_t>(&grid - grids_.data());
-  const int m = kernels.downstream.degree();
-  InterpolationTables::Table* table =
-      (kernels.upstream.degree() == m && kernels.downstream.lo() == 0.5 * covered_by_small_grids_)
-          ? tables_->find(grid_index, m)
-          : nullptr;
-  if (table) {
-    std::call_once(table->made,
-                   [&] { InterpolationTables::make(*table, grid, m, kernels.downstream.lo()); });
-    const KernelInterpolant* sides[2] = {&kernels.downstream, &kernels.upstream};
-    for (int sd = 0; sd < 2; ++sd) {
-      const InterpolationTables::Side& side = table->side[sd];
-      Eigen::VectorXd samples_re(m + 1), samples_im(m + 1);
-      const std::vector<cd>& values = sides[sd]->samples();
-      for (int i = 0; i <= m; ++i) {
-        samples_re[i] = values[static_cast<std::size_t>(i)].real();
-        samples_im[i] = values[static_cast<std::size_t>(i)].imag();
-      }
-      const Eigen::VectorXd at_re = side.weights * samples_re;
-      const Eigen::VectorXd at_im = side.weights * samples_im;
-      for (std::size_t e = 0; e < side.entries.size(); ++e) {
-        const std::size_t ij = side.entries[e];
-        const double wj = grid.w[ij % static_cast<std::size_t>(n)];
-        re[ij] = wj * at_re[static_cast<Eigen::Index>(e)];
-        im[ij] = wj * at_im[static_cast<Eigen::Index>(e)];
-      }
-    }
-  } else {
-    std::vector<double> deltas(nn);
-    std::vector<std::size_t> order(nn);
-    std::size_t down = 0, up = nn;
-    for (std::size_t ij = 0; ij < nn; ++ij) {
-      const double delta = grid.x[ij / n] - grid.t[ij % n];
-      const std::size_t slot = delta > 0.0 ? down++ : --up;
-      deltas[slot] = delta;
-      order[slot] = ij;
-    }
-    std::vector<cd> sorted(nn);
-    kernels.downstream.evaluate_many(deltas.data(), sorted.data(), down);
-    kernels.upstream.evaluate_many(deltas.data() + up, sorted.data() + up, nn - up);
-    for (std::size_t slot = 0; slot < nn; ++slot) {
-      const std::size_t ij = order[slot];
+  const GridSides& sides = grid_sides_[grid_index];
+  const KernelInterpolant* kernel_of[2] = {&kernels.downstream, &kernels.upstream};
+  for (int sd = 0; sd < 2; ++sd) {
+    const std::vector<std::size_t>& entries = sides.entries[sd];
+    const std::vector<double>& abs_delta = sides.abs_delta[sd];
+    const std::size_t count = entries.size();
+    std::vector<double> u(count), value_r(count), value_i(count);
+    for (std::size_t e = 0; e < count; ++e) u[e] = kernel_of[sd]->to_u(abs_delta[e]);
+    kernel_of[sd]->evaluate_many(u.data(), value_r.data(), value_i.data(), count);
+    for (std::size_t e = 0; e < count; ++e) {
+      const std::size_t ij = entries[e];
       const double wj = grid.w[ij % static_cast<std::size_t>(n)];
-      re[ij] = wj * sorted[slot].real();
-      im[ij] = wj * sorted[slot].imag();
+      re[ij] = wj * value_r[e];
+      im[ij] = wj * value_i[e];
     }
   }
   // Cauchy and log singular parts, integrated exactly.

@@ -86,7 +86,11 @@ class SmithCascade {
  private:
   struct Solution;
   struct Kernels;
-  struct InterpolationTables;
+  /// A grid's node differences x_i - t_j by side: downstream (> 0), upstream.
+  struct GridSides {
+    std::vector<std::size_t> entries[2];  ///< ij = i n + j
+    std::vector<double> abs_delta[2];     ///< |x_i - t_j|
+  };
   Solution solve(const AeroCase& c, const Grid& grid, const Kernels& kernels) const;
   AeroCoefficients evaluate_unflagged(const AeroCase& c, std::vector<std::complex<double>>* g_h,
                                       std::vector<std::complex<double>>* g_a,
@@ -96,7 +100,7 @@ class SmithCascade {
   std::vector<Grid> grids_;
   std::vector<double> closest_node_difference_;  ///< per grid: min |x_i - t_j|
   double covered_by_small_grids_ = 2.0;          ///< that min over the grids of <= 32 points
-  std::shared_ptr<InterpolationTables> tables_;
+  std::vector<GridSides> grid_sides_;            ///< per grid
 };
 
 }  // namespace astromic::smith

@@ -3,13 +3,11 @@
 #   astromic_smith_core              static library, the theory (smith_cascade.hpp)
 #   astromic_smith_subsonic_static   static library, the AeroModel adapter (built-in use)
 #   smith_subsonic                   loadable plugin module, smith_subsonic.so
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-
 add_library(astromic_smith_core STATIC smith_cascade.cpp)
 target_include_directories(astromic_smith_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# The collocation systems are solved by LAPACK (OpenBLAS, as for the eigensolver).
-target_link_libraries(astromic_smith_core PUBLIC astromic::sdk Eigen3::Eigen
-                      PRIVATE astromic_dense_lapack)
+# No linear-algebra library: the small collocation systems are solved in
+# smith_cascade.cpp (LAPACK's call overhead dominated at n <= 32).
+target_link_libraries(astromic_smith_core PUBLIC astromic::sdk)
 set_target_properties(astromic_smith_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Complex products and quotients of finite numbers without the C99 Annex G
 # inf/nan recovery (a library call per operation otherwise); the theory never

@@ -8,7 +8,6 @@
 // Delta log Delta) are integrated exactly against the pressure basis.
 #include "smith_cascade.hpp"
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <array>
 #include <astromic/errors.hpp>
@@ -20,13 +19,6 @@
 #include <optional>
 #include <sstream>
 #include <vector>
-
-// LAPACK (OpenBLAS); its complex type as std::complex (layout-compatible),
-// which must be set before lapacke.h.
-#define lapack_complex_float std::complex<float>
-#define lapack_complex_double std::complex<double>
-#include <lapacke.h>
-extern "C" void openblas_set_num_threads(int num_threads);
 
 namespace astromic::smith {
 namespace {
@@ -53,27 +45,6 @@ cd expm1_complex(cd mu) {
     return mu * (1.0 + mu * (0.5 + mu * (1.0 / 6.0 + mu * (1.0 / 24.0 + mu / 120.0))));
   }
   return exp_finite(mu) - 1.0;
-}
-
-// Solves a x = b in place (LU with partial pivoting) by LAPACK's zgesv,
-// single-threaded: the framework runs evaluations on its own threads, and
-// OpenBLAS threads on top only oversubscribe the cores. For the collocation
-// systems here (n <= 32, two right-hand sides) zgesv takes about half the
-// time of Eigen's LU.
-void solve_in_place(Eigen::MatrixXcd& a, Eigen::MatrixXcd& b) {
-  static const bool single_threaded = [] {
-    openblas_set_num_threads(1);
-    return true;
-  }();
-  (void)single_threaded;
-  const auto n = static_cast<lapack_int>(a.rows());
-  std::vector<lapack_int> pivots(static_cast<std::size_t>(n));
-  const lapack_int info =
-      LAPACKE_zgesv_work(LAPACK_COL_MAJOR, n, static_cast<lapack_int>(b.cols()), a.data(), n,
-                         pivots.data(), b.data(), static_cast<lapack_int>(b.outerStride()));
-  if (info != 0)
-    throw ConvergenceError("smith_subsonic: singular collocation system (zgesv info " +
-                           std::to_string(info) + ")");
 }
 
 std::string format_number(double value) {
@@ -915,6 +886,77 @@ void chebyshev_sum(const double* coef_r, const double* coef_i, int degree, const
   implementation(coef_r, coef_i, degree, u, out_r, out_i, count);
 }
 
+// Solves A X = B for the augmented n x (n + rhs) matrix [A | B], stored
+// row-major with real and imaginary parts apart (row stride n + rhs), by LU
+// with partial pivoting; X replaces B. Returns false if A is singular. The
+// row updates are contiguous and vectorise; for the collocation systems here
+// (n <= 32, two right-hand sides) this is several times faster than LAPACK's
+// zgesv, whose call overhead dominates at this size.
+[[gnu::always_inline]] inline bool solve_augmented_body(double* __restrict re,
+                                                        double* __restrict im, int n, int rhs) {
+  const std::size_t stride = static_cast<std::size_t>(n + rhs);
+  const auto at = [stride](int i, int j) {
+    return static_cast<std::size_t>(i) * stride + static_cast<std::size_t>(j);
+  };
+  for (int k = 0; k < n; ++k) {
+    int pivot = k;
+    double best = re[at(k, k)] * re[at(k, k)] + im[at(k, k)] * im[at(k, k)];
+    for (int i = k + 1; i < n; ++i) {
+      const double size = re[at(i, k)] * re[at(i, k)] + im[at(i, k)] * im[at(i, k)];
+      if (size > best) {
+        best = size;
+        pivot = i;
+      }
+    }
+    if (!(best > 0.0)) return false;
+    if (pivot != k) {
+      for (std::size_t j = 0; j < stride; ++j) {
+        std::swap(re[at(k, 0) + j], re[at(pivot, 0) + j]);
+        std::swap(im[at(k, 0) + j], im[at(pivot, 0) + j]);
+      }
+    }
+    const double inv_r = re[at(k, k)] / best, inv_i = -im[at(k, k)] / best;
+    const double* row_r = re + at(k, 0);
+    const double* row_i = im + at(k, 0);
+    for (int i = k + 1; i < n; ++i) {
+      double* target_r = re + at(i, 0);
+      double* target_i = im + at(i, 0);
+      const double l_r = target_r[k] * inv_r - target_i[k] * inv_i;
+      const double l_i = target_r[k] * inv_i + target_i[k] * inv_r;
+      for (std::size_t j = static_cast<std::size_t>(k + 1); j < stride; ++j) {
+        target_r[j] -= l_r * row_r[j] - l_i * row_i[j];
+        target_i[j] -= l_r * row_i[j] + l_i * row_r[j];
+      }
+    }
+  }
+  for (int c = n; c < n + rhs; ++c) {
+    for (int i = n - 1; i >= 0; --i) {
+      double x_r = re[at(i, c)], x_i = im[at(i, c)];
+      for (int j = i + 1; j < n; ++j) {
+        x_r -= re[at(i, j)] * re[at(j, c)] - im[at(i, j)] * im[at(j, c)];
+        x_i -= re[at(i, j)] * im[at(j, c)] + im[at(i, j)] * re[at(j, c)];
+      }
+      const double d_r = re[at(i, i)], d_i = im[at(i, i)];
+      const double d2 = d_r * d_r + d_i * d_i;
+      re[at(i, c)] = (x_r * d_r + x_i * d_i) / d2;
+      im[at(i, c)] = (x_i * d_r - x_r * d_i) / d2;
+    }
+  }
+  return true;
+}
+[[gnu::target("arch=x86-64-v4")]] bool solve_augmented_avx512(double* re, double* im, int n,
+                                                              int rhs) {
+  return solve_augmented_body(re, im, n, rhs);
+}
+bool solve_augmented_baseline(double* re, double* im, int n, int rhs) {
+  return solve_augmented_body(re, im, n, rhs);
+}
+bool solve_augmented(double* re, double* im, int n, int rhs) {
+  static const auto implementation =
+      has_avx512() ? &solve_augmented_avx512 : &solve_augmented_baseline;
+  return implementation(re, im, n, rhs);
+}
+
 // The degree at which the Chebyshev coefficients of G_smooth on [lo, 2]
 // (and [-2, -lo]) are expected to fall below eps. They fall like rho^-n,
 // rho the Bernstein parameter of the nearest singularity: the kernel is
@@ -922,16 +964,24 @@ void chebyshev_sum(const double* coef_r, const double* coef_i, int degree, const
 // neighbouring blades (the points where a family's u = 1, sec. 2). The
 // factor 0.92 is the observed ratio of the needed to this estimated degree
 // on the paper's strips (0.86-0.94); a low guess only costs one doubling.
-int predicted_degree(const CaseData& q, double lo, double eps) {
+// The Bernstein parameter on [lo, 2] of the nearest of the images
+// n (e +- i beta h), n = +-1, +-2 (the set is symmetric, so it serves both
+// sides of delta = 0).
+double image_bernstein(double e, double beta_h, double lo) {
   double rho = std::numeric_limits<double>::infinity();
   for (int n = 1; n <= 2; ++n) {
     for (double re_sign : {1.0, -1.0}) {
-      const cd image(re_sign * n * q.e, n * q.beta * q.h);
+      const cd image(re_sign * n * e, n * beta_h);
       const cd z = (2.0 * image - (2.0 + lo)) / (2.0 - lo);
       const cd root = std::sqrt(z * z - 1.0);
       rho = std::min(rho, std::max(std::abs(z + root), std::abs(z - root)));
     }
   }
+  return rho;
+}
+
+int predicted_degree(const CaseData& q, double lo, double eps) {
+  const double rho = image_bernstein(q.e, q.beta * q.h, lo);
   if (!(rho > 1.0 + 1e-3)) return 512;
   const double degree = 0.92 * std::log(1.0 / eps) / std::log(rho);
   return static_cast<int>(std::clamp(degree, 8.0, 512.0));
@@ -1291,7 +1341,6 @@ SmithCascade::Solution SmithCascade::solve(const AeroCase& c, const Grid& grid,
                                            const Kernels& kernels) const {
   const CaseData& q = kernels.q;
   const int n = grid.n;
-  Eigen::MatrixXcd matrix(n, n);
   Solution sol;
   const std::size_t nn = static_cast<std::size_t>(n * n);
   // G_smooth at all x_i - t_j, side by side of delta = 0.
@@ -1313,25 +1362,32 @@ SmithCascade::Solution SmithCascade::solve(const AeroCase& c, const Grid& grid,
       im[ij] = wj * value_i[e];
     }
   }
-  // Cauchy and log singular parts, integrated exactly.
+  // Cauchy and log singular parts, integrated exactly; then [A | B] with
+  // the plunge and pitch upwash as B.
   const SingularPart& singular = singular_part(q, grid);
-  for (std::size_t ij = 0; ij < nn; ++ij) {
-    re[ij] += singular.re[ij];
-    im[ij] += singular.im[ij];
-  }
+  constexpr int kRhs = 2;
+  const std::size_t stride = static_cast<std::size_t>(n + kRhs);
+  std::vector<double> aug_r(static_cast<std::size_t>(n) * stride),
+      aug_i(static_cast<std::size_t>(n) * stride);
   for (int i = 0; i < n; ++i) {
+    double* row_r = aug_r.data() + static_cast<std::size_t>(i) * stride;
+    double* row_i = aug_i.data() + static_cast<std::size_t>(i) * stride;
     for (int j = 0; j < n; ++j) {
       const std::size_t ij = static_cast<std::size_t>(i * n + j);
-      matrix(i, j) = cd(re[ij], im[ij]);
+      row_r[j] = re[ij] + singular.re[ij];
+      row_i[j] = im[ij] + singular.im[ij];
     }
+    row_r[n] = 0.0;  // plunge h/b = 1 (down): v = -i k
+    row_i[n] = -q.k;
+    row_r[n + 1] = -1.0;  // pitch alpha = 1 (LE up): v = -1 - i k (x - a)
+    row_i[n + 1] = -q.k * (grid.x[i] - c.pivot);
   }
-  Eigen::MatrixXcd rhs(n, 2);
-  for (int i = 0; i < n; ++i) {
-    rhs(i, 0) = -kI * q.k;                                // plunge h/b = 1 (down)
-    rhs(i, 1) = -1.0 - kI * q.k * (grid.x[i] - c.pivot);  // pitch alpha = 1 (LE up)
-  }
-  Eigen::MatrixXcd g = rhs;
-  solve_in_place(matrix, g);
+  if (!solve_augmented(aug_r.data(), aug_i.data(), n, kRhs))
+    throw ConvergenceError("smith_subsonic: singular collocation system");
+  const auto g = [&](int j, int col) {
+    const std::size_t at = static_cast<std::size_t>(j) * stride + static_cast<std::size_t>(n + col);
+    return cd(aug_r[at], aug_i[at]);
+  };
   cd lift[2] = {0.0, 0.0}, moment[2] = {0.0, 0.0};
   for (int col = 0; col < 2; ++col) {
     for (int j = 0; j < n; ++j) {
@@ -1363,15 +1419,30 @@ AeroCoefficients SmithCascade::evaluate_unflagged(const AeroCase& c, std::vector
   const double eps = 0.1 * options_.tolerance;
   std::optional<Kernels> kernels;
   double covered = 2.0;
-  for (const Grid& grid : grids_) {
-    double lo = closest_node_difference_[static_cast<std::size_t>(&grid - grids_.data())];
+  // Grids well below the one that will converge are skipped. The loads
+  // converge like rho^(-2n) (collocation error squared in the integrals),
+  // rho the Bernstein parameter of the neighbours' images seen from the
+  // chord; the ladder starts at about the n whose error is the tolerance,
+  // so that its step to the next grid is the first test that can pass.
+  std::size_t start = 0;
+  {
+    const double d = 2.0 * c.gap_chord;
+    const double beta = std::sqrt(1.0 - c.mach * c.mach);
+    const double rho =
+        image_bernstein(d * std::sin(c.stagger_rad), beta * d * std::cos(c.stagger_rad), 0.0);
+    const double enough = std::log(1.0 / options_.tolerance) / (2.0 * std::log(rho));
+    while (start + 2 < grids_.size() && grids_[start + 1].n <= enough) ++start;
+  }
+  for (std::size_t index = start; index < grids_.size(); ++index) {
+    const Grid& grid = grids_[index];
+    double lo = closest_node_difference_[index];
     if (!kernels || lo < covered) {
       if (grid.n <= 32) lo = covered_by_small_grids_;
       covered = lo;
       kernels.emplace(c, 0.5 * lo, eps, options_.max_modes);
     }
     Solution sol = solve(c, grid, *kernels);
-    const bool first = &grid == &grids_.front();
+    const bool first = index == start;
     if (!first) {
       const double diff =
           std::max({std::abs(sol.l_hh - previous.l_hh), std::abs(sol.l_ha - previous.l_ha),

@@ -2,6 +2,7 @@
 find_package(GTest REQUIRED)
 find_package(Boost REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 include(GoogleTest)
 
 add_executable(test_aero_smith
@@ -13,5 +14,5 @@ add_executable(test_aero_smith
   test_smith_plugin.cpp
   test_smith_kernel.cpp)
 target_link_libraries(test_aero_smith PRIVATE
-  astromic_smith_subsonic_static astromic_smith_core Boost::headers GTest::gtest_main Threads::Threads)
+  astromic_smith_subsonic_static astromic_smith_core Eigen3::Eigen Boost::headers GTest::gtest_main Threads::Threads)
 gtest_discover_tests(test_aero_smith DISCOVERY_TIMEOUT 60)

@@ -77,6 +77,15 @@ struct CaseData {
 
 // Taylor coefficients kept per mode and side: enough for |x| < 1/2 to 1e-16.
 constexpr int kTaylorTerms = 15;
+constexpr double kInverse[kTaylorTerms + 1] = {
+    0.0,     1.0,     1.0 / 2,  1.0 / 3,  1.0 / 4,  1.0 / 5,  1.0 / 6,  1.0 / 7,
+    1.0 / 8, 1.0 / 9, 1.0 / 10, 1.0 / 11, 1.0 / 12, 1.0 / 13, 1.0 / 14, 1.0 / 15};
+
+// The degree n of a Taylor series of exp(x), |x|^2 = x2 < 1/4, that keeps
+// |x|^(n+1) / (n+1)! e^{2|x|} below 1e-16.
+inline int taylor_degree(double x2) {
+  return x2 < 1e-6 ? 4 : x2 < 9e-4 ? 6 : x2 < 1e-2 ? 8 : x2 < 0.09 ? 12 : 14;
+}
 
 // A mode's roots on one side of the chord (downstream: the upper poles, with
 // the reference exponent ref_up_alpha; upstream: the lower ones). Their sum
@@ -331,14 +340,20 @@ Mode make_mode(const CaseData& q, long j) {
       const cd ref_alpha =
           mode.has_ref ? (sd == 0 ? mode.ref_up_alpha : mode.ref_lo_alpha) : cd(0.0);
       for (int r = 0; r < 2; ++r) {
+        if (mode.upper[r] == (sd == 0)) {
+          side.any = true;
+          side.reach2 = std::max(side.reach2, std::norm(mode.alpha[r] - ref_alpha));
+        }
+      }
+      // The samples have |delta| <= 2: the lane sums never need more terms.
+      const int terms = 1 + taylor_degree(std::min(4.0 * side.reach2, 0.2));
+      for (int r = 0; r < 2; ++r) {
         if (mode.upper[r] != (sd == 0)) continue;
         const cd x = kI * (mode.alpha[r] - ref_alpha);
-        side.any = true;
-        side.reach2 = std::max(side.reach2, std::norm(x));
         cd c = mode.residue[r];
-        for (int k = 0; k < kTaylorTerms; ++k) {
+        for (int k = 0; k < terms; ++k) {
           side.taylor[k] += c;
-          c *= x / static_cast<double>(k + 1);
+          c *= x * kInverse[k + 1];
         }
       }
     }
@@ -520,8 +535,7 @@ using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
     scale *= 0.5;
     ++squarings;
   }
-  // The degree n keeps |x|^(n+1) / (n+1)! e^{2|x|} below 1e-16.
-  const int degree = x2 < 1e-6 ? 4 : x2 < 9e-4 ? 6 : x2 < 1e-2 ? 8 : x2 < 0.09 ? 12 : 14;
+  const int degree = taylor_degree(x2);
   const Lanes sr = xr * scale, si = xi * scale;
   er = Lanes{} + kInvFact[degree];
   ei = Lanes{};
@@ -674,9 +688,7 @@ using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
       const ModeSide& here = mode.side[downstream ? 0 : 1];
       const double x2 = here.reach2 * max_delta2;
       if (here.any && x2 < 0.25) {
-        // sum_k taylor[k] delta^k: the degree keeps |x|^(n+1) / (n+1)! e^{2|x|}
-        // below 1e-16.
-        const int degree = x2 < 1e-6 ? 4 : x2 < 9e-4 ? 6 : x2 < 1e-2 ? 8 : x2 < 0.09 ? 12 : 14;
+        const int degree = taylor_degree(x2);  // sum_k taylor[k] delta^k
         Lanes er = zero + here.taylor[0].real(), ei = zero + here.taylor[0].imag();
         for (int d = 1; d <= degree; ++d) {
           er += here.taylor[d].real() * delta_power[d];
@@ -808,9 +820,9 @@ const std::vector<double>& lobatto_points(int m) {
   return points;
 }
 
-// The (m + 1) x (m + 1) matrix, row-major, that maps values at the Lobatto
-// points to Chebyshev coefficients: a_n = (2/m) sum'' f_i cos(pi n i / m)
-// (a_0 and a_m halved), per thread.
+// The (m + 1) x (m + 1) matrix that maps values at the Lobatto points to
+// Chebyshev coefficients, a_n = (2/m) sum'' f_i cos(pi n i / m) (a_0 and
+// a_m halved), stored by columns (element [i (m + 1) + n]), per thread.
 const std::vector<double>& chebyshev_transform(int m) {
   thread_local std::map<int, std::vector<double>> cache;
   std::vector<double>& matrix = cache[m];
@@ -822,7 +834,7 @@ const std::vector<double>& chebyshev_transform(int m) {
       for (int i = 0; i <= m; ++i) {
         const double inner = (i == 0 || i == m) ? 0.5 : 1.0;
         const long turn = (static_cast<long>(n) * i) % (2 * m);
-        matrix[static_cast<std::size_t>(n) * size + static_cast<std::size_t>(i)] =
+        matrix[static_cast<std::size_t>(i) * size + static_cast<std::size_t>(n)] =
             outer * inner * std::cos(kPi * static_cast<double>(turn) / m);
       }
     }
@@ -957,6 +969,34 @@ bool solve_augmented(double* re, double* im, int n, int rhs) {
   return implementation(re, im, n, rhs);
 }
 
+// out += column * (value_r, value_i), vectorised per instruction set.
+[[gnu::always_inline]] inline void add_scaled_column_body(const double* __restrict column,
+                                                          double value_r, double value_i,
+                                                          double* __restrict out_r,
+                                                          double* __restrict out_i,
+                                                          std::size_t size) {
+  for (std::size_t n = 0; n < size; ++n) {
+    out_r[n] += column[n] * value_r;
+    out_i[n] += column[n] * value_i;
+  }
+}
+[[gnu::target("arch=x86-64-v4")]] void add_scaled_column_avx512(const double* column,
+                                                                double value_r, double value_i,
+                                                                double* out_r, double* out_i,
+                                                                std::size_t size) {
+  add_scaled_column_body(column, value_r, value_i, out_r, out_i, size);
+}
+void add_scaled_column_baseline(const double* column, double value_r, double value_i, double* out_r,
+                                double* out_i, std::size_t size) {
+  add_scaled_column_body(column, value_r, value_i, out_r, out_i, size);
+}
+void add_scaled_column(const double* column, double value_r, double value_i, double* out_r,
+                       double* out_i, std::size_t size) {
+  static const auto implementation =
+      has_avx512() ? &add_scaled_column_avx512 : &add_scaled_column_baseline;
+  implementation(column, value_r, value_i, out_r, out_i, size);
+}
+
 // The degree at which the Chebyshev coefficients of G_smooth on [lo, 2]
 // (and [-2, -lo]) are expected to fall below eps. They fall like rho^-n,
 // rho the Bernstein parameter of the nearest singularity: the kernel is
@@ -1054,15 +1094,9 @@ class KernelInterpolant {
     const std::vector<double>& transform = chebyshev_transform(degree_);
     coef_r_.assign(size, 0.0);
     coef_i_.assign(size, 0.0);
-    for (std::size_t n = 0; n < size; ++n) {
-      const double* row = transform.data() + n * size;
-      double acc_r = 0.0, acc_i = 0.0;
-      for (std::size_t i = 0; i < size; ++i) {
-        acc_r += row[i] * values[i].real();
-        acc_i += row[i] * values[i].imag();
-      }
-      coef_r_[n] = acc_r;
-      coef_i_[n] = acc_i;
+    for (std::size_t i = 0; i < size; ++i) {
+      add_scaled_column(transform.data() + i * size, values[i].real(), values[i].imag(),
+                        coef_r_.data(), coef_i_.data(), size);
     }
   }
   double error() const { return interp_error_ + tail_bound_; }
@@ -1210,6 +1244,7 @@ SmithCascade::SmithCascade(SmithOptions options) : options_(options) {
       const int sd = delta > 0.0 ? 0 : 1;
       sides.entries[sd].push_back(static_cast<std::size_t>(ij));
       sides.abs_delta[sd].push_back(std::abs(delta));
+      sides.weight[sd].push_back(g.w[static_cast<std::size_t>(ij % g.n)]);
     }
     grid_sides_.push_back(std::move(sides));
   }
@@ -1355,11 +1390,11 @@ SmithCascade::Solution SmithCascade::solve(const AeroCase& c, const Grid& grid,
     std::vector<double> u(count), value_r(count), value_i(count);
     for (std::size_t e = 0; e < count; ++e) u[e] = kernel_of[sd]->to_u(abs_delta[e]);
     kernel_of[sd]->evaluate_many(u.data(), value_r.data(), value_i.data(), count);
+    const std::vector<double>& weight = sides.weight[sd];
     for (std::size_t e = 0; e < count; ++e) {
       const std::size_t ij = entries[e];
-      const double wj = grid.w[ij % static_cast<std::size_t>(n)];
-      re[ij] = wj * value_r[e];
-      im[ij] = wj * value_i[e];
+      re[ij] = weight[e] * value_r[e];
+      im[ij] = weight[e] * value_i[e];
     }
   }
   // Cauchy and log singular parts, integrated exactly; then [A | B] with

@@ -90,6 +90,7 @@ class SmithCascade {
   struct GridSides {
     std::vector<std::size_t> entries[2];  ///< ij = i n + j
     std::vector<double> abs_delta[2];     ///< |x_i - t_j|
+    std::vector<double> weight[2];        ///< Gauss weight w_j
   };
   Solution solve(const AeroCase& c, const Grid& grid, const Kernels& kernels) const;
   AeroCoefficients evaluate_unflagged(const AeroCase& c, std::vector<std::complex<double>>* g_h,

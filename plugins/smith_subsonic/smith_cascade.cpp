@@ -163,30 +163,36 @@ void make_tail_series(CaseData& q) {
 }
 
 // Li_p(u) / u for p = 0..kTailOrder, u = exp(mu), Re mu < 0, given 1 - u
-// accurately. Power series for |u| < 1/2; else the expansion about u = 1,
-// Li_p(e^mu) = mu^{p-1}/(p-1)! (H_{p-1} - log(-mu)) + sum_{n != p-1} zeta(p-n) mu^n / n!
+// accurately. Li_0 = u / (1 - u) and Li_1 = -log(1 - u); for p >= 2 the
+// power series when |u| < 1/2, else the expansion about u = 1,
+//   Li_p(e^mu) = sum_{n=0}^{p-2} zeta(p-n) mu^n / n! + mu^{p-1}/(p-1)! (H_{p-1} - log(-mu))
+//              - mu^p / (2 p!) + sum_{n odd} zeta(-n) mu^{n+p} / (n+p)!
 // (convergent for |mu| < 2 pi), with mu reduced to |Im mu| <= pi.
 void polylog_over_u(cd mu, cd u, cd one_minus_u, cd out[kTailOrder + 1]) {
-  static_assert(kTailOrder == 3, "closed forms below are written for Li_0 .. Li_3");
+  static_assert(kTailOrder >= 2 && kTailOrder <= 5, "zeta values below reach Li_5");
+  constexpr int kHigher = kTailOrder - 1;  // p = 2..kTailOrder
   out[0] = 1.0 / one_minus_u;
+  out[1] = -log_finite(one_minus_u) / u;
   if (std::norm(u) < 0.25) {
-    cd power = 1.0;
-    cd sums[3] = {0.0, 0.0, 0.0};
+    cd power = 1.0;  // u^(j-1)
+    cd sums[kHigher] = {};
     for (int j = 1; j <= 60; ++j) {
       const double inv = 1.0 / j;
-      sums[0] += power * inv;
-      sums[1] += power * (inv * inv);
-      sums[2] += power * (inv * inv * inv);
+      double inv_power = inv;
+      for (int p = 2; p <= kTailOrder; ++p) {
+        inv_power *= inv;
+        sums[p - 2] += power * inv_power;
+      }
       power *= u;
       if (std::norm(power) < 1e-36) break;
     }
-    for (int p = 1; p <= 3; ++p) out[p] = sums[p - 1];
+    for (int p = 2; p <= kTailOrder; ++p) out[p] = sums[p - 2];
     return;
   }
-  // zeta(-n) / (n + p)! for odd n (zero for even n >= 2), and zeta(0) = -1/2.
+  // zeta(-n) / (n + p)! for odd n (zero for even n >= 2).
   constexpr int kTerms = 36;  // n = 1, 3, ..., 71
   struct Table {
-    double coef[2][kTerms];
+    double coef[kHigher][kTerms];
     Table() {
       for (int i = 0; i < kTerms; ++i) {
         const int n = 2 * i + 1;
@@ -200,35 +206,50 @@ void polylog_over_u(cd mu, cd u, cd one_minus_u, cd out[kTailOrder + 1]) {
                       sz * (sz + 1.0) * (sz + 2.0) * (sz + 3.0) * (sz + 4.0) / 30240.0 *
                           std::pow(top, -sz - 5.0);
         for (int m = 1; m <= 50; ++m) zeta += std::pow(static_cast<double>(m), -sz);
-        double value = ((i % 2) == 0 ? -2.0 : 2.0) * zeta;
         // n! / (2 pi)^{n+1} / (n + p)! = 1 / ((2 pi)^{n+1} (n+1) ... (n+p))
-        value /= std::pow(kTwoPi, n + 1);
-        coef[0][i] = value / ((n + 1.0) * (n + 2.0));
-        coef[1][i] = value / ((n + 1.0) * (n + 2.0) * (n + 3.0));
+        double value = ((i % 2) == 0 ? -2.0 : 2.0) * zeta / std::pow(kTwoPi, n + 1);
+        for (int p = 1; p <= kTailOrder; ++p) {
+          value /= (n + p);
+          if (p >= 2) coef[p - 2][i] = value;
+        }
       }
     }
   };
   static const Table table;
+  // zeta(2) .. zeta(5) and the harmonic numbers H_1 .. H_4.
+  static constexpr double kZeta[6] = {0.0,
+                                      0.0,
+                                      1.6449340668482264365,
+                                      1.2020569031595942854,
+                                      1.0823232337111381915,
+                                      1.0369277551433699263};
+  static constexpr double kHarmonic[5] = {0.0, 1.0, 1.5, 11.0 / 6.0, 25.0 / 12.0};
   const double turns = std::nearbyint(mu.imag() / kTwoPi);
   const cd m = cd(mu.real(), mu.imag() - kTwoPi * turns);
   const cd log_minus = log_finite(-m);
+  cd m_power[kTailOrder + 1];  // m^n / n!
+  m_power[0] = 1.0;
+  for (int n = 1; n <= kTailOrder; ++n) m_power[n] = m_power[n - 1] * m / static_cast<double>(n);
+  cd sums[kHigher] = {};
   const cd m2 = m * m;
-  constexpr double kZeta2 = 1.6449340668482264365;
-  constexpr double kZeta3 = 1.2020569031595942854;
-  cd sum2 = 0.0, sum3 = 0.0;
   cd power = m2 * m;  // m^{n+2}, n = 1
   for (int i = 0; i < kTerms; ++i) {
-    const cd add2 = table.coef[0][i] * power;
-    sum2 += add2;
-    sum3 += table.coef[1][i] * (power * m);
-    if (std::norm(add2) < 1e-36) break;
+    cd term = power;
+    for (int p = 2; p <= kTailOrder; ++p) {
+      sums[p - 2] += table.coef[p - 2][i] * term;
+      term *= m;
+    }
+    if (std::norm(table.coef[0][i] * power) < 1e-36) break;
     power *= m2;
   }
-  const cd li2 = kZeta2 + m * (1.0 - log_minus) - 0.25 * m2 + sum2;
-  const cd li3 = kZeta3 + kZeta2 * m + 0.5 * m2 * (1.5 - log_minus) - m2 * m / 12.0 + sum3;
-  out[1] = -log_finite(one_minus_u) / u;
-  out[2] = li2 / u;
-  out[3] = li3 / u;
+  for (int p = 2; p <= kTailOrder; ++p) {
+    cd li = 0.0;
+    for (int n = 0; n <= p - 2; ++n) li += kZeta[p - n] * m_power[n];
+    li += m_power[p - 1] * (kHarmonic[p - 1] - log_minus);
+    li -= 0.5 * m_power[p];
+    li += sums[p - 2];
+    out[p] = li / u;
+  }
 }
 
 CaseData make_case_data(const AeroCase& c) {

@@ -69,7 +69,7 @@ class SmithCascade {
 
   /// Orders in 1/s of the large-|s| expansion of the acoustic poles and
   /// residues (s = sigma + 2 pi m) that is subtracted from the mode sums.
-  static constexpr int kTailOrder = 3;
+  static constexpr int kTailOrder = 5;
   /// That expansion for the roots with A alpha - B' = i rho beta h |s| (public
   /// for tests): alpha = s sum_n pole[n] s^-n, residue = sum_n residue[n] s^-n.
   struct TailExpansion {

@@ -301,7 +301,7 @@ CaseData make_case_data(const AeroCase& c) {
       q.log_coef[n - 1] = -q.beta * c_n * i_power / (kTwoPi * fact);
       // Keep terms while their size on |delta| <= 2 is moderate: beyond, the
       // alternating series loses digits to cancellation (high k / beta^2).
-      if (std::abs(q.log_coef[n - 1]) * std::pow(2.0, n - 1) > 1e5) {
+      if (std::abs(q.log_coef[n - 1]) * std::ldexp(1.0, n - 1) > 1e5) {
         q.log_coef[n - 1] = 0.0;
         break;
       }
@@ -313,7 +313,7 @@ CaseData make_case_data(const AeroCase& c) {
   const double ex = std::exp(-kh);
   q.wake_residue = 0.5 * kI * q.k * (1.0 - ex * ex) / (1.0 - 2.0 * ex * std::cos(theta) + ex * ex);
   const double half_width =
-      q.d * q.mach * q.k * std::sqrt(1.0 - std::pow(q.mach * std::cos(c.stagger_rad), 2)) / b2;
+      q.d * q.mach * q.k * std::sqrt(1.0 - std::norm(q.mach * std::cos(c.stagger_rad))) / b2;
   const double centre = q.d * q.mach * q.mach * q.k * std::sin(c.stagger_rad) / b2;
   q.cut_on_lo = centre - half_width;
   q.cut_on_hi = centre + half_width;
@@ -1486,7 +1486,9 @@ AeroCoefficients SmithCascade::evaluate_unflagged(const AeroCase& c, std::vector
     const double beta = std::sqrt(1.0 - c.mach * c.mach);
     const double rho =
         image_bernstein(d * std::sin(c.stagger_rad), beta * d * std::cos(c.stagger_rad), 0.0);
-    const double enough = std::log(1.0 / options_.tolerance) / (2.0 * std::log(rho));
+    // Observed on the paper's strips: the grid that converges is 4-6 points
+    // above this estimate, so the first test comes at about that grid.
+    const double enough = std::log(1.0 / options_.tolerance) / (2.0 * std::log(rho)) + 2.0;
     while (start + 2 < grids_.size() && grids_[start + 1].n <= enough) ++start;
   }
   for (std::size_t index = start; index < grids_.size(); ++index) {

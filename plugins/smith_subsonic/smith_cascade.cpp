@@ -919,23 +919,28 @@ void chebyshev_sum(const double* coef_r, const double* coef_i, int degree, const
   implementation(coef_r, coef_i, degree, u, out_r, out_i, count);
 }
 
-// Solves A X = B for the augmented n x (n + rhs) matrix [A | B], stored
-// row-major with real and imaginary parts apart (row stride n + rhs), by LU
-// with partial pivoting; X replaces B. Returns false if A is singular. The
-// row updates are contiguous and vectorise; for the collocation systems here
-// (n <= 32, two right-hand sides) this is several times faster than LAPACK's
-// zgesv, whose call overhead dominates at this size.
-[[gnu::always_inline]] inline bool solve_augmented_body(double* __restrict re,
-                                                        double* __restrict im, int n, int rhs) {
-  const std::size_t stride = static_cast<std::size_t>(n + rhs);
-  const auto at = [stride](int i, int j) {
-    return static_cast<std::size_t>(i) * stride + static_cast<std::size_t>(j);
+// Solves A X = B for the augmented n x (n + rhs) matrix [A | B] by LU with
+// partial pivoting; X replaces B. Each row is `width` Lanes (real and
+// imaginary parts apart, zero padded), so that the row updates are whole
+// vectors: an update may start below the diagonal, where the entries are
+// never read again. Returns false if A is singular. For the collocation
+// systems here (n <= 32, two right-hand sides) this is several times faster
+// than LAPACK's zgesv, whose call overhead dominates at this size.
+[[gnu::always_inline]] inline bool solve_augmented_body(Lanes* re, Lanes* im, int n, int rhs,
+                                                        int width) {
+  // The same storage as doubles (GCC vector types alias their elements).
+  double* const flat_r = reinterpret_cast<double*>(re);
+  double* const flat_i = reinterpret_cast<double*>(im);
+  const int row_length = width * kLanes;
+  const auto element = [&](Lanes* rows, int, int i, int j) -> double& {
+    return (rows == re ? flat_r : flat_i)[i * row_length + j];
   };
   for (int k = 0; k < n; ++k) {
     int pivot = k;
-    double best = re[at(k, k)] * re[at(k, k)] + im[at(k, k)] * im[at(k, k)];
-    for (int i = k + 1; i < n; ++i) {
-      const double size = re[at(i, k)] * re[at(i, k)] + im[at(i, k)] * im[at(i, k)];
+    double best = -1.0;
+    for (int i = k; i < n; ++i) {
+      const double r = element(re, width, i, k), m = element(im, width, i, k);
+      const double size = r * r + m * m;
       if (size > best) {
         best = size;
         pivot = i;
@@ -943,51 +948,55 @@ void chebyshev_sum(const double* coef_r, const double* coef_i, int degree, const
     }
     if (!(best > 0.0)) return false;
     if (pivot != k) {
-      for (std::size_t j = 0; j < stride; ++j) {
-        std::swap(re[at(k, 0) + j], re[at(pivot, 0) + j]);
-        std::swap(im[at(k, 0) + j], im[at(pivot, 0) + j]);
+      for (int v = 0; v < width; ++v) {
+        std::swap(re[k * width + v], re[pivot * width + v]);
+        std::swap(im[k * width + v], im[pivot * width + v]);
       }
     }
-    const double inv_r = re[at(k, k)] / best, inv_i = -im[at(k, k)] / best;
-    const double* row_r = re + at(k, 0);
-    const double* row_i = im + at(k, 0);
+    const double inv_r = element(re, width, k, k) / best;
+    const double inv_i = -element(im, width, k, k) / best;
+    const Lanes* row_r = re + k * width;
+    const Lanes* row_i = im + k * width;
     for (int i = k + 1; i < n; ++i) {
-      double* target_r = re + at(i, 0);
-      double* target_i = im + at(i, 0);
-      const double l_r = target_r[k] * inv_r - target_i[k] * inv_i;
-      const double l_i = target_r[k] * inv_i + target_i[k] * inv_r;
-      for (std::size_t j = static_cast<std::size_t>(k + 1); j < stride; ++j) {
-        target_r[j] -= l_r * row_r[j] - l_i * row_i[j];
-        target_i[j] -= l_r * row_i[j] + l_i * row_r[j];
+      Lanes* target_r = re + i * width;
+      Lanes* target_i = im + i * width;
+      const double a_r = element(re, width, i, k), a_i = element(im, width, i, k);
+      const double l_r = a_r * inv_r - a_i * inv_i;
+      const double l_i = a_r * inv_i + a_i * inv_r;
+      for (int v = k / kLanes; v < width; ++v) {
+        target_r[v] -= l_r * row_r[v] - l_i * row_i[v];
+        target_i[v] -= l_r * row_i[v] + l_i * row_r[v];
       }
     }
   }
   for (int c = n; c < n + rhs; ++c) {
     for (int i = n - 1; i >= 0; --i) {
-      double x_r = re[at(i, c)], x_i = im[at(i, c)];
+      double x_r = element(re, width, i, c), x_i = element(im, width, i, c);
       for (int j = i + 1; j < n; ++j) {
-        x_r -= re[at(i, j)] * re[at(j, c)] - im[at(i, j)] * im[at(j, c)];
-        x_i -= re[at(i, j)] * im[at(j, c)] + im[at(i, j)] * re[at(j, c)];
+        const double a_r = element(re, width, i, j), a_i = element(im, width, i, j);
+        const double y_r = element(re, width, j, c), y_i = element(im, width, j, c);
+        x_r -= a_r * y_r - a_i * y_i;
+        x_i -= a_r * y_i + a_i * y_r;
       }
-      const double d_r = re[at(i, i)], d_i = im[at(i, i)];
+      const double d_r = element(re, width, i, i), d_i = element(im, width, i, i);
       const double d2 = d_r * d_r + d_i * d_i;
-      re[at(i, c)] = (x_r * d_r + x_i * d_i) / d2;
-      im[at(i, c)] = (x_i * d_r - x_r * d_i) / d2;
+      element(re, width, i, c) = (x_r * d_r + x_i * d_i) / d2;
+      element(im, width, i, c) = (x_i * d_r - x_r * d_i) / d2;
     }
   }
   return true;
 }
-[[gnu::target("arch=x86-64-v4")]] bool solve_augmented_avx512(double* re, double* im, int n,
-                                                              int rhs) {
-  return solve_augmented_body(re, im, n, rhs);
+[[gnu::target("arch=x86-64-v4")]] bool solve_augmented_avx512(Lanes* re, Lanes* im, int n, int rhs,
+                                                              int width) {
+  return solve_augmented_body(re, im, n, rhs, width);
 }
-bool solve_augmented_baseline(double* re, double* im, int n, int rhs) {
-  return solve_augmented_body(re, im, n, rhs);
+bool solve_augmented_baseline(Lanes* re, Lanes* im, int n, int rhs, int width) {
+  return solve_augmented_body(re, im, n, rhs, width);
 }
-bool solve_augmented(double* re, double* im, int n, int rhs) {
+bool solve_augmented(Lanes* re, Lanes* im, int n, int rhs, int width) {
   static const auto implementation =
       has_avx512() ? &solve_augmented_avx512 : &solve_augmented_baseline;
-  return implementation(re, im, n, rhs);
+  return implementation(re, im, n, rhs, width);
 }
 
 // out += column * (value_r, value_i), vectorised per instruction set.
@@ -1422,12 +1431,23 @@ SmithCascade::Solution SmithCascade::solve(const AeroCase& c, const Grid& grid,
   // the plunge and pitch upwash as B.
   const SingularPart& singular = singular_part(q, grid);
   constexpr int kRhs = 2;
-  const std::size_t stride = static_cast<std::size_t>(n + kRhs);
-  std::vector<double> aug_r(static_cast<std::size_t>(n) * stride),
-      aug_i(static_cast<std::size_t>(n) * stride);
+  const int width = (n + kRhs + kLanes - 1) / kLanes;
+  const std::size_t row_length = static_cast<std::size_t>(width * kLanes);
+  const std::size_t doubles = static_cast<std::size_t>(n) * row_length;
+  // Storage for whole Lanes: aligned to 64 bytes by hand (this function is
+  // compiled for the baseline instruction set, where alignof(Lanes) is less).
+  thread_local std::vector<double> storage;
+  storage.assign(2 * doubles + kLanes, 0.0);
+  void* start = storage.data();
+  std::size_t space = storage.size() * sizeof(double);
+  double* const flat_r =
+      static_cast<double*>(std::align(64, 2 * doubles * sizeof(double), start, space));
+  double* const flat_i = flat_r + doubles;
+  Lanes* const aug_r = reinterpret_cast<Lanes*>(flat_r);
+  Lanes* const aug_i = reinterpret_cast<Lanes*>(flat_i);
   for (int i = 0; i < n; ++i) {
-    double* row_r = aug_r.data() + static_cast<std::size_t>(i) * stride;
-    double* row_i = aug_i.data() + static_cast<std::size_t>(i) * stride;
+    double* row_r = flat_r + static_cast<std::size_t>(i) * row_length;
+    double* row_i = flat_i + static_cast<std::size_t>(i) * row_length;
     for (int j = 0; j < n; ++j) {
       const std::size_t ij = static_cast<std::size_t>(i * n + j);
       row_r[j] = re[ij] + singular.re[ij];
@@ -1438,11 +1458,12 @@ SmithCascade::Solution SmithCascade::solve(const AeroCase& c, const Grid& grid,
     row_r[n + 1] = -1.0;  // pitch alpha = 1 (LE up): v = -1 - i k (x - a)
     row_i[n + 1] = -q.k * (grid.x[i] - c.pivot);
   }
-  if (!solve_augmented(aug_r.data(), aug_i.data(), n, kRhs))
+  if (!solve_augmented(aug_r, aug_i, n, kRhs, width))
     throw ConvergenceError("smith_subsonic: singular collocation system");
   const auto g = [&](int j, int col) {
-    const std::size_t at = static_cast<std::size_t>(j) * stride + static_cast<std::size_t>(n + col);
-    return cd(aug_r[at], aug_i[at]);
+    const std::size_t at =
+        static_cast<std::size_t>(j) * row_length + static_cast<std::size_t>(n + col);
+    return cd(flat_r[at], flat_i[at]);
   };
   cd lift[2] = {0.0, 0.0}, moment[2] = {0.0, 0.0};
   for (int col = 0; col < 2; ++col) {

@@ -12,6 +12,7 @@
 #include <array>
 #include <astromic/errors.hpp>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <memory>
@@ -527,6 +528,60 @@ SampleBase make_sample_base(const CaseData& q, double delta) {
 constexpr int kLanes = 8;
 using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
 
+// The phase-free parts of kLanes samples (one block of kernel_smooth_lanes)
+// in lane order, made once per strip from their SampleBase.
+struct BlockBase {
+  int lanes = 0;  ///< samples in use; the other lanes repeat the last one
+  double delta[kLanes];
+  double u_r[2][kLanes], u_i[2][kLanes];  ///< per family (s > 0, s < 0)
+  double t_r[2][kTailOrder + 1][kLanes], t_i[2][kTailOrder + 1][kLanes];
+  double li_r[2][kTailOrder + 1][kLanes], li_i[2][kTailOrder + 1][kLanes];
+  double shift_r[2][kLanes], shift_i[2][kLanes];
+  double singular_r[kLanes], singular_i[kLanes];
+  double wake_r[kLanes], wake_i[kLanes];
+
+  bool holds(const double* deltas, int count) const {
+    if (count != lanes) return false;
+    for (int l = 0; l < count; ++l)
+      if (delta[l] != deltas[l]) return false;
+    return true;
+  }
+};
+
+BlockBase make_block_base(const CaseData& q, const double* deltas, int lanes) {
+  BlockBase block;
+  block.lanes = lanes;
+  for (int l = 0; l < kLanes; ++l) {
+    const double delta = deltas[std::min(l, lanes - 1)];
+    const SampleBase base = make_sample_base(q, delta);
+    block.delta[l] = delta;
+    for (int f = 0; f < 2; ++f) {
+      const FamilyBase& fb = base.family[f];
+      block.u_r[f][l] = fb.u.real();
+      block.u_i[f][l] = fb.u.imag();
+      for (int p = 0; p <= kTailOrder; ++p) {
+        block.t_r[f][p][l] = fb.t[p].real();
+        block.t_i[f][p][l] = fb.t[p].imag();
+        block.li_r[f][p][l] = fb.li[p].real();
+        block.li_i[f][p][l] = fb.li[p].imag();
+      }
+      block.shift_r[f][l] = fb.shift_factor.real();
+      block.shift_i[f][l] = fb.shift_factor.imag();
+    }
+    block.singular_r[l] = base.singular.real();
+    block.singular_i[l] = base.singular.imag();
+    block.wake_r[l] = base.wake_phase.real();
+    block.wake_i[l] = base.wake_phase.imag();
+  }
+  return block;
+}
+
+// Lanes from kLanes doubles (an unaligned load; an out-parameter, because a
+// by-value vector result has another ABI in the baseline instruction set).
+[[gnu::always_inline]] inline void load_lanes(Lanes& v, const double* values) {
+  std::memcpy(&v, values, sizeof v);
+}
+
 // exp(x) for every lane by a Taylor series of x / 2^k squared k times; the
 // degree and k are chosen for the largest |x| of the lanes, so that the
 // truncation is below 1e-16 relative.
@@ -576,20 +631,17 @@ using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
 // side of delta = 0 (all of the same sign). Inlined into one function per
 // instruction set (below).
 [[gnu::always_inline]] inline void kernel_smooth_lanes_body(const CaseData& q, ModeTable& modes,
-                                                            const double* delta_in, int lanes,
-                                                            double eps, long max_modes,
-                                                            const SampleBase* const* bases,
-                                                            KernelResult* out) {
-  Lanes delta{};
-  for (int l = 0; l < kLanes; ++l) delta[l] = delta_in[std::min(l, lanes - 1)];
+                                                            const BlockBase& block, double eps,
+                                                            long max_modes, KernelResult* out) {
+  const int lanes = block.lanes;
+  Lanes delta;
+  load_lanes(delta, block.delta);
   const bool downstream = delta[0] > 0.0;
   double max_delta2 = 0.0;
   for (int l = 0; l < kLanes; ++l) max_delta2 = std::max(max_delta2, delta[l] * delta[l]);
   Lanes delta_power[kTaylorTerms];
   delta_power[0] = Lanes{} + 1.0;
   for (int d = 1; d < kTaylorTerms; ++d) delta_power[d] = delta_power[d - 1] * delta;
-  const SampleBase* base[kLanes];
-  for (int l = 0; l < kLanes; ++l) base[l] = bases[std::min(l, lanes - 1)];
   // The two families of modes of this side of the chord: s = sgn 2 pi (j' + c),
   // j' >= 0, c in (0, 1]: j >= j0 (s > 0) and j < 0 (s < 0); downstream poles
   // are the upper ones (rho = sign s), upstream the lower ones (rho = -sign s).
@@ -605,22 +657,18 @@ using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
     const double sgn = f == 0 ? 1.0 : -1.0;
     const int side = (f == 0) == downstream ? 0 : 1;  // rho = +1 (w = zbar) or -1 (w = z)
     const cd inv_w = side == 0 ? q.inv_zbar : q.inv_z;
-    Lanes t_r[kTailOrder + 1] = {}, t_i[kTailOrder + 1] = {}, li_r[kTailOrder + 1] = {},
-                           li_i[kTailOrder + 1] = {};
-    Lanes shift_r{}, shift_i{};
-    for (int l = 0; l < kLanes; ++l) {
-      const FamilyBase& fb = base[l]->family[f];
-      fam_ur[f][l] = fb.u.real();
-      fam_ui[f][l] = fb.u.imag();
-      for (int p = 0; p <= kTailOrder; ++p) {
-        t_r[p][l] = fb.t[p].real();
-        t_i[p][l] = fb.t[p].imag();
-        li_r[p][l] = fb.li[p].real();
-        li_i[p][l] = fb.li[p].imag();
-      }
-      shift_r[l] = fb.shift_factor.real();
-      shift_i[l] = fb.shift_factor.imag();
+    Lanes t_r[kTailOrder + 1], t_i[kTailOrder + 1], li_r[kTailOrder + 1], li_i[kTailOrder + 1];
+    load_lanes(fam_ur[f], block.u_r[f]);
+    load_lanes(fam_ui[f], block.u_i[f]);
+    for (int p = 0; p <= kTailOrder; ++p) {
+      load_lanes(t_r[p], block.t_r[f][p]);
+      load_lanes(t_i[p], block.t_i[f][p]);
+      load_lanes(li_r[p], block.li_r[f][p]);
+      load_lanes(li_i[p], block.li_i[f][p]);
     }
+    Lanes shift_r, shift_i;
+    load_lanes(shift_r, block.shift_r[f]);
+    load_lanes(shift_i, block.shift_i[f]);
     // 1 / s^n = (sgn / 2 pi)^n sum_l binom(n + l - 1, l) b^l / (j' + 1)^{n + l}, b = 1 - c,
     // so coef[p] = sum_{n=1}^{p} T_n (sgn / 2 pi)^n binom(p - 1, p - n) b^(p - n).
     const double b = 1.0 - c_family[f];
@@ -656,11 +704,11 @@ using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
   }
   if (downstream) {
     const double wr = q.wake_residue.real(), wi = q.wake_residue.imag();
-    for (int l = 0; l < kLanes; ++l) {
-      const cd phase = base[l]->wake_phase;
-      closed_r[l] += wr * phase.real() - wi * phase.imag();
-      closed_i[l] += wr * phase.imag() + wi * phase.real();
-    }
+    Lanes phase_r, phase_i;
+    load_lanes(phase_r, block.wake_r);
+    load_lanes(phase_i, block.wake_i);
+    closed_r += wr * phase_r - wi * phase_i;
+    closed_i += wr * phase_i + wi * phase_r;
   }
   const double eps2 = eps * eps;
   constexpr double kTailPower = kTailOrder;
@@ -779,34 +827,45 @@ using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
       // Every running lane has summed n + 1 terms.
       if (any == 0.0 || n + 1 >= max_modes) break;
     }
-    // Estimate of the rest: exact to leading order for u^j / j^(kTailOrder + 1).
+    // Estimate of the rest: exact to leading order for u^j / j^(kTailOrder + 1),
+    // last u / (1 - u + kTailOrder u / count).
+    const Lanes weight = kTailPower / count;
+    const Lanes den_r = 1.0 - ur + weight * ur, den_i = weight * ui - ui;
+    const Lanes num_r = last_r * ur - last_i * ui, num_i = last_r * ui + last_i * ur;
+    const Lanes den2 = den_r * den_r + den_i * den_i;
+    const Lanes tail_r = (num_r * den_r + num_i * den_i) / den2;
+    const Lanes tail_i = (num_i * den_r - num_r * den_i) / den2;
+    rem_r += sum_r + tail_r;
+    rem_i += sum_i + tail_i;
     for (int l = 0; l < kLanes; ++l) {
-      const cd u(ur[l], ui[l]), last(last_r[l], last_i[l]);
-      const cd tail = last * u / (1.0 - u + kTailPower * u / count[l]);
-      rem_r[l] += sum_r[l] + tail.real();
-      rem_i[l] += sum_i[l] + tail.imag();
-      bound[l] += abs_finite(last) + abs_finite(tail);
+      bound[l] += std::sqrt(last_r[l] * last_r[l] + last_i[l] * last_i[l]) +
+                  std::sqrt(tail_r[l] * tail_r[l] + tail_i[l] * tail_i[l]);
     }
   }
-  for (int l = 0; l < lanes; ++l) {
-    const cd total(closed_r[l] + rem_r[l], closed_i[l] + rem_i[l]);
-    const cd g = downstream ? kI * total : -kI * total;
-    out[l] = {g - base[l]->singular, bound[l]};
-  }
+  // g = +-i (closed + remainder), minus the singular part.
+  const Lanes total_r = closed_r + rem_r, total_i = closed_i + rem_i;
+  const double sign = downstream ? 1.0 : -1.0;
+  Lanes singular_r, singular_i;
+  load_lanes(singular_r, block.singular_r);
+  load_lanes(singular_i, block.singular_i);
+  const Lanes g_r = -sign * total_i - singular_r;
+  const Lanes g_i = sign * total_r - singular_i;
+  for (int l = 0; l < lanes; ++l) out[l] = {cd(g_r[l], g_i[l]), bound[l]};
 }
 
 // The same code for AVX-512 (one vector register per Lanes) and for the
 // baseline instruction set, chosen once at run time. (GCC's target_clones
 // would lower the lane comparisons to scalar code in every clone.)
-[[gnu::target("arch=x86-64-v4")]] void kernel_smooth_lanes_avx512(
-    const CaseData& q, ModeTable& modes, const double* delta, int lanes, double eps, long max_modes,
-    const SampleBase* const* bases, KernelResult* out) {
-  kernel_smooth_lanes_body(q, modes, delta, lanes, eps, max_modes, bases, out);
+[[gnu::target("arch=x86-64-v4")]] void kernel_smooth_lanes_avx512(const CaseData& q,
+                                                                  ModeTable& modes,
+                                                                  const BlockBase& block,
+                                                                  double eps, long max_modes,
+                                                                  KernelResult* out) {
+  kernel_smooth_lanes_body(q, modes, block, eps, max_modes, out);
 }
-void kernel_smooth_lanes_baseline(const CaseData& q, ModeTable& modes, const double* delta,
-                                  int lanes, double eps, long max_modes,
-                                  const SampleBase* const* bases, KernelResult* out) {
-  kernel_smooth_lanes_body(q, modes, delta, lanes, eps, max_modes, bases, out);
+void kernel_smooth_lanes_baseline(const CaseData& q, ModeTable& modes, const BlockBase& block,
+                                  double eps, long max_modes, KernelResult* out) {
+  kernel_smooth_lanes_body(q, modes, block, eps, max_modes, out);
 }
 bool has_avx512() {
   __builtin_cpu_init();
@@ -814,19 +873,17 @@ bool has_avx512() {
          __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw") &&
          __builtin_cpu_supports("avx512cd");
 }
-void kernel_smooth_lanes(const CaseData& q, ModeTable& modes, const double* delta, int lanes,
-                         double eps, long max_modes, const SampleBase* const* bases,
-                         KernelResult* out) {
+void kernel_smooth_lanes(const CaseData& q, ModeTable& modes, const BlockBase& block, double eps,
+                         long max_modes, KernelResult* out) {
   static const auto implementation =
       has_avx512() ? &kernel_smooth_lanes_avx512 : &kernel_smooth_lanes_baseline;
-  implementation(q, modes, delta, lanes, eps, max_modes, bases, out);
+  implementation(q, modes, block, eps, max_modes, out);
 }
 
 KernelResult kernel_smooth(const CaseData& q, ModeTable& modes, double delta, double eps,
-                           long max_modes, const SampleBase& base) {
-  const SampleBase* bases[1] = {&base};
+                           long max_modes) {
   KernelResult out;
-  kernel_smooth_lanes(q, modes, &delta, 1, eps, max_modes, bases, &out);
+  kernel_smooth_lanes(q, modes, make_block_base(q, &delta, 1), eps, max_modes, &out);
   return out;
 }
 
@@ -1065,7 +1122,7 @@ class KernelInterpolant {
   KernelInterpolant(const CaseData& q, ModeTable& modes, double sign, double lo, double eps,
                     long max_modes)
       : sign_(sign), lo_(lo) {
-    std::vector<SampleBase>& bases = strip_bases(q, sign, lo);
+    std::vector<BlockBase>& blocks = strip_blocks(q, sign, lo);
     std::size_t visited = 0;
     // Chebyshev-Lobatto points u_i = cos(pi i / m): doubling m keeps the
     // kernel values already computed (every second point). The first m is
@@ -1078,26 +1135,22 @@ class KernelInterpolant {
       std::vector<cd> next(static_cast<std::size_t>(m + 1));
       std::vector<int> fresh;
       std::vector<double> deltas;
-      std::vector<std::size_t> slots;
       for (int i = 0; i <= m; ++i) {
         if (!values.empty() && i % 2 == 0) {
           next[i] = values[i / 2];
           continue;
         }
-        const double delta = sign_ * to_delta(points[static_cast<std::size_t>(i)]);
-        // The samples come in the same order for every phase of a strip.
-        if (visited == bases.size()) bases.push_back(make_sample_base(q, delta));
-        if (bases[visited].delta != delta) bases[visited] = make_sample_base(q, delta);
         fresh.push_back(i);
-        deltas.push_back(delta);
-        slots.push_back(visited++);
+        deltas.push_back(sign_ * to_delta(points[static_cast<std::size_t>(i)]));
       }
       for (std::size_t b = 0; b < fresh.size(); b += kLanes) {
         const int lanes = static_cast<int>(std::min<std::size_t>(kLanes, fresh.size() - b));
-        const SampleBase* lane_bases[kLanes];
-        for (int l = 0; l < lanes; ++l) lane_bases[l] = &bases[slots[b + l]];
+        // The blocks come in the same order for every phase of a strip.
+        if (visited == blocks.size()) blocks.push_back(make_block_base(q, &deltas[b], lanes));
+        if (!blocks[visited].holds(&deltas[b], lanes))
+          blocks[visited] = make_block_base(q, &deltas[b], lanes);
         KernelResult kr[kLanes];
-        kernel_smooth_lanes(q, modes, deltas.data() + b, lanes, eps, max_modes, lane_bases, kr);
+        kernel_smooth_lanes(q, modes, blocks[visited++], eps, max_modes, kr);
         for (int l = 0; l < lanes; ++l) {
           next[fresh[b + l]] = kr[l].value;
           tail_bound_ = std::max(tail_bound_, kr[l].tail_bound);
@@ -1146,12 +1199,12 @@ class KernelInterpolant {
 
  private:
   double to_delta(double u) const { return lo_ + 0.5 * (2.0 - lo_) * (1.0 + u); }
-  // The family bases of one strip and side, kept per thread for its other
-  // phases (the framework evaluates the phases of a strip together).
-  static std::vector<SampleBase>& strip_bases(const CaseData& q, double sign, double lo) {
+  // The phase-free sample parts of one strip and side, kept per thread for
+  // its other phases (the framework evaluates the phases of a strip together).
+  static std::vector<BlockBase>& strip_blocks(const CaseData& q, double sign, double lo) {
     struct Entry {
       std::array<double, 6> key;
-      std::vector<SampleBase> bases;
+      std::vector<BlockBase> bases;
     };
     thread_local std::vector<Entry> cache;
     const std::array<double, 6> key = {q.mach, q.k, q.e, q.h, sign, lo};
@@ -1292,7 +1345,7 @@ SmithCascade::TailExpansion SmithCascade::tail_expansion(const AeroCase& c, int 
 std::complex<double> SmithCascade::kernel(const AeroCase& c, double delta, double eps) {
   const CaseData q = make_case_data(c);
   ModeTable modes(q);
-  const KernelResult kr = kernel_smooth(q, modes, delta, eps, 10000000, make_sample_base(q, delta));
+  const KernelResult kr = kernel_smooth(q, modes, delta, eps, 10000000);
   return kr.value + singular_kernel(q, delta);
 }
 

@@ -175,17 +175,24 @@ void polylog_over_u(cd mu, cd u, cd one_minus_u, cd out[kTailOrder + 1]) {
   out[0] = 1.0 / one_minus_u;
   out[1] = -log_finite(one_minus_u) / u;
   if (std::norm(u) < 0.25) {
+    constexpr int kMaxTerms = 60;
+    struct Powers {
+      double inv[kMaxTerms + 1][kHigher];  // j^-p, p = 2..kTailOrder
+      Powers() {
+        for (int j = 1; j <= kMaxTerms; ++j) {
+          double v = 1.0 / j;
+          for (int p = 2; p <= kTailOrder; ++p) inv[j][p - 2] = (v /= j);
+        }
+      }
+    };
+    static const Powers powers;
     cd power = 1.0;  // u^(j-1)
     cd sums[kHigher] = {};
-    for (int j = 1; j <= 60; ++j) {
-      const double inv = 1.0 / j;
-      double inv_power = inv;
-      for (int p = 2; p <= kTailOrder; ++p) {
-        inv_power *= inv;
-        sums[p - 2] += power * inv_power;
-      }
+    for (int j = 1; j <= kMaxTerms; ++j) {
+      for (int p = 2; p <= kTailOrder; ++p) sums[p - 2] += power * powers.inv[j][p - 2];
+      // The largest term left, |u|^j / j^2, is below 1e-16.
+      if (std::norm(power) * (powers.inv[j][0] * powers.inv[j][0]) < 1e-32) break;
       power *= u;
-      if (std::norm(power) < 1e-36) break;
     }
     for (int p = 2; p <= kTailOrder; ++p) out[p] = sums[p - 2];
     return;
@@ -240,7 +247,7 @@ void polylog_over_u(cd mu, cd u, cd one_minus_u, cd out[kTailOrder + 1]) {
       sums[p - 2] += table.coef[p - 2][i] * term;
       term *= m;
     }
-    if (std::norm(table.coef[0][i] * power) < 1e-36) break;
+    if (std::norm(table.coef[0][i] * power) < 1e-32) break;
     power *= m2;
   }
   for (int p = 2; p <= kTailOrder; ++p) {

@@ -12,6 +12,7 @@
 #include <array>
 #include <astromic/errors.hpp>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <map>
@@ -874,7 +875,12 @@ void kernel_smooth_lanes_baseline(const CaseData& q, ModeTable& modes, const Blo
                                   double eps, long max_modes, KernelResult* out) {
   kernel_smooth_lanes_body(q, modes, block, eps, max_modes, out);
 }
+// True when this processor runs the AVX-512 clones; the environment
+// variable ASTROMIC_NO_AVX512 (set, not "0") forces the baseline ones, so that
+// the tests can check both.
 bool has_avx512() {
+  const char* forced = std::getenv("ASTROMIC_NO_AVX512");
+  if (forced && *forced && std::string(forced) != "0") return false;
   __builtin_cpu_init();
   return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
          __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw") &&
@@ -1339,6 +1345,8 @@ SmithCascade::SmithCascade(SmithOptions options) : options_(options) {
     grid_sides_.push_back(std::move(sides));
   }
 }
+
+const char* SmithCascade::instruction_set() { return has_avx512() ? "avx512" : "baseline"; }
 
 SmithCascade::TailExpansion SmithCascade::tail_expansion(const AeroCase& c, int rho) {
   const CaseData q = make_case_data(c);

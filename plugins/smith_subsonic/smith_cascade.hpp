@@ -54,6 +54,10 @@ class SmithCascade {
 
   const SmithOptions& options() const { return options_; }
 
+  /// "avx512" or "baseline": the instruction set of the vectorised kernel
+  /// sums, Clenshaw sums and LU (ASTROMIC_NO_AVX512=1 forces "baseline").
+  static const char* instruction_set();
+
   /// Collocation grid (public for tests of the quadrature identities).
   struct Grid {
     int n = 0;

@@ -16,3 +16,10 @@ add_executable(test_aero_smith
 target_link_libraries(test_aero_smith PRIVATE
   astromic_smith_subsonic_static astromic_smith_core Eigen3::Eigen Boost::headers GTest::gtest_main Threads::Threads)
 gtest_discover_tests(test_aero_smith DISCOVERY_TIMEOUT 60)
+# The same physics on the baseline instruction set (the code without the
+# AVX-512 clones, as on processors that lack AVX-512).
+add_test(NAME SmithBaselineInstructionSet
+  COMMAND test_aero_smith
+    --gtest_filter=SmithLimits.*:SmithCascade.*:SmithResonance.*:SmithConvergence.*:SmithVortexLattice.*:SmithPossio.CompressibleCascadesMatchIndependentSolver:SmithCutOn.CascadesWithPropagatingModesMatchCausalReference:SmithKernel.*)
+set_tests_properties(SmithBaselineInstructionSet PROPERTIES ENVIRONMENT ASTROMIC_NO_AVX512=1
+  TIMEOUT 300)

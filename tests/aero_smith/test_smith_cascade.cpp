@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <astromic/errors.hpp>
+#include <cstdlib>
+#include <string>
 #include <thread>
 
 #include "smith_cascade.hpp"
@@ -114,6 +116,20 @@ TEST(SmithCascade, PhasesOfAStripShareNothingThatChangesTheResult) {
   EXPECT_EQ(cold.l_ah, warm.l_ah);
   EXPECT_EQ(cold.l_aa, warm.l_aa);
   EXPECT_EQ(cold.error_estimate, warm.error_estimate);
+}
+
+// The kernel sums, Clenshaw sums and LU have an AVX-512 and a baseline
+// version; ctest runs the physics tests a second time with
+// ASTROMIC_NO_AVX512=1 (test SmithBaselineInstructionSet), and this test
+// checks that the variable takes effect there.
+TEST(SmithCascade, InstructionSetFollowsTheEnvironment) {
+  const char* forced = std::getenv("ASTROMIC_NO_AVX512");
+  const std::string active = SmithCascade::instruction_set();
+  if (forced && std::string(forced) == "1") {
+    EXPECT_EQ(active, "baseline");
+  } else {
+    EXPECT_TRUE(active == "avx512" || active == "baseline") << active;
+  }
 }
 
 TEST(SmithResonance, LocationsMatchCutOnCondition) {

@@ -534,7 +534,23 @@ SampleBase make_sample_base(const CaseData& q, double delta) {
 // GCC vector types; the function is cloned for AVX-512 and AVX2 and picked
 // at load time (the default clone runs the same code on SSE2).
 constexpr int kLanes = 8;
-using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
+template <int L>
+struct VectorOf;
+template <>
+struct VectorOf<8> {
+  using type = double __attribute__((vector_size(64)));
+};
+template <>
+struct VectorOf<4> {
+  using type = double __attribute__((vector_size(32)));
+};
+template <>
+struct VectorOf<2> {
+  using type = double __attribute__((vector_size(16)));
+};
+/// L doubles in one vector: 8 for AVX-512, 4 for AVX2, 2 for the baseline (SSE2).
+template <int L>
+using Vec = typename VectorOf<L>::type;
 
 // The phase-free parts of kLanes samples (one block of kernel_smooth_lanes)
 // in lane order, made once per strip from their SampleBase.
@@ -584,9 +600,10 @@ BlockBase make_block_base(const CaseData& q, const double* deltas, int lanes) {
   return block;
 }
 
-// Lanes from kLanes doubles (an unaligned load; an out-parameter, because a
-// by-value vector result has another ABI in the baseline instruction set).
-[[gnu::always_inline]] inline void load_lanes(Lanes& v, const double* values) {
+// A vector from its doubles (an unaligned load; an out-parameter, because a
+// by-value vector result has another ABI in other instruction sets).
+template <typename V>
+[[gnu::always_inline]] inline void load_lanes(V& v, const double* values) {
   std::memcpy(&v, values, sizeof v);
 }
 
@@ -594,8 +611,8 @@ BlockBase make_block_base(const CaseData& q, const double* deltas, int lanes) {
 // degree and k are chosen for the largest |x| of the lanes, so that the
 // truncation is below 1e-16 relative.
 // `bound` is at least the largest |x|^2 of the lanes.
-[[gnu::always_inline]] inline void exp_lanes(const Lanes& xr, const Lanes& xi, double bound,
-                                             Lanes& er, Lanes& ei) {
+template <typename V>
+[[gnu::always_inline]] inline void exp_lanes(const V& xr, const V& xi, double bound, V& er, V& ei) {
   static constexpr double kInvFact[15] = {1.0,
                                           1.0,
                                           0.5,
@@ -620,16 +637,16 @@ BlockBase make_block_base(const CaseData& q, const double* deltas, int lanes) {
     ++squarings;
   }
   const int degree = taylor_degree(x2);
-  const Lanes sr = xr * scale, si = xi * scale;
-  er = Lanes{} + kInvFact[degree];
-  ei = Lanes{};
+  const V sr = xr * scale, si = xi * scale;
+  er = V{} + kInvFact[degree];
+  ei = V{};
   for (int d = degree - 1; d >= 0; --d) {
-    const Lanes nr = kInvFact[d] + sr * er - si * ei;
+    const V nr = kInvFact[d] + sr * er - si * ei;
     ei = sr * ei + si * er;
     er = nr;
   }
   for (int k = 0; k < squarings; ++k) {
-    const Lanes nr = er * er - ei * ei;
+    const V nr = er * er - ei * ei;
     ei = 2.0 * er * ei;
     er = nr;
   }
@@ -638,15 +655,18 @@ BlockBase make_block_base(const CaseData& q, const double* deltas, int lanes) {
 // G(delta) minus its singular part at `lanes` (<= kLanes) samples on one
 // side of delta = 0 (all of the same sign). Inlined into one function per
 // instruction set (below).
+template <int L>
 [[gnu::always_inline]] inline void kernel_smooth_lanes_body(const CaseData& q, ModeTable& modes,
-                                                            const BlockBase& block, double eps,
-                                                            long max_modes, KernelResult* out) {
-  const int lanes = block.lanes;
+                                                            const BlockBase& block, int offset,
+                                                            double eps, long max_modes,
+                                                            KernelResult* out) {
+  using Lanes = Vec<L>;
+  const int lanes = std::min(L, block.lanes - offset);
   Lanes delta;
-  load_lanes(delta, block.delta);
+  load_lanes(delta, block.delta + offset);
   const bool downstream = delta[0] > 0.0;
   double max_delta2 = 0.0;
-  for (int l = 0; l < kLanes; ++l) max_delta2 = std::max(max_delta2, delta[l] * delta[l]);
+  for (int l = 0; l < L; ++l) max_delta2 = std::max(max_delta2, delta[l] * delta[l]);
   Lanes delta_power[kTaylorTerms];
   delta_power[0] = Lanes{} + 1.0;
   for (int d = 1; d < kTaylorTerms; ++d) delta_power[d] = delta_power[d - 1] * delta;
@@ -666,17 +686,17 @@ BlockBase make_block_base(const CaseData& q, const double* deltas, int lanes) {
     const int side = (f == 0) == downstream ? 0 : 1;  // rho = +1 (w = zbar) or -1 (w = z)
     const cd inv_w = side == 0 ? q.inv_zbar : q.inv_z;
     Lanes t_r[kTailOrder + 1], t_i[kTailOrder + 1], li_r[kTailOrder + 1], li_i[kTailOrder + 1];
-    load_lanes(fam_ur[f], block.u_r[f]);
-    load_lanes(fam_ui[f], block.u_i[f]);
+    load_lanes(fam_ur[f], block.u_r[f] + offset);
+    load_lanes(fam_ui[f], block.u_i[f] + offset);
     for (int p = 0; p <= kTailOrder; ++p) {
-      load_lanes(t_r[p], block.t_r[f][p]);
-      load_lanes(t_i[p], block.t_i[f][p]);
-      load_lanes(li_r[p], block.li_r[f][p]);
-      load_lanes(li_i[p], block.li_i[f][p]);
+      load_lanes(t_r[p], block.t_r[f][p] + offset);
+      load_lanes(t_i[p], block.t_i[f][p] + offset);
+      load_lanes(li_r[p], block.li_r[f][p] + offset);
+      load_lanes(li_i[p], block.li_i[f][p] + offset);
     }
     Lanes shift_r, shift_i;
-    load_lanes(shift_r, block.shift_r[f]);
-    load_lanes(shift_i, block.shift_i[f]);
+    load_lanes(shift_r, block.shift_r[f] + offset);
+    load_lanes(shift_i, block.shift_i[f] + offset);
     // 1 / s^n = (sgn / 2 pi)^n sum_l binom(n + l - 1, l) b^l / (j' + 1)^{n + l}, b = 1 - c,
     // so coef[p] = sum_{n=1}^{p} T_n (sgn / 2 pi)^n binom(p - 1, p - n) b^(p - n).
     const double b = 1.0 - c_family[f];
@@ -713,8 +733,8 @@ BlockBase make_block_base(const CaseData& q, const double* deltas, int lanes) {
   if (downstream) {
     const double wr = q.wake_residue.real(), wi = q.wake_residue.imag();
     Lanes phase_r, phase_i;
-    load_lanes(phase_r, block.wake_r);
-    load_lanes(phase_i, block.wake_i);
+    load_lanes(phase_r, block.wake_r + offset);
+    load_lanes(phase_i, block.wake_i + offset);
     closed_r += wr * phase_r - wi * phase_i;
     closed_i += wr * phase_i + wi * phase_r;
   }
@@ -751,7 +771,7 @@ BlockBase make_block_base(const CaseData& q, const double* deltas, int lanes) {
             ref_r = prefactor_r[side];
             ref_i = prefactor_i[side];
           } else {
-            for (int l = 0; l < kLanes; ++l) {
+            for (int l = 0; l < L; ++l) {
               const cd anchor = exp_finite(kI * ref_alpha * delta[l]);
               ref_r[l] = anchor.real();
               ref_i[l] = anchor.imag();
@@ -831,7 +851,7 @@ BlockBase make_block_base(const CaseData& q, const double* deltas, int lanes) {
       }
       running = small_in_row >= 2.0 ? zero : running;
       double any = 0.0;
-      for (int l = 0; l < kLanes; ++l) any += running[l];
+      for (int l = 0; l < L; ++l) any += running[l];
       // Every running lane has summed n + 1 terms.
       if (any == 0.0 || n + 1 >= max_modes) break;
     }
@@ -845,7 +865,7 @@ BlockBase make_block_base(const CaseData& q, const double* deltas, int lanes) {
     const Lanes tail_i = (num_i * den_r - num_r * den_i) / den2;
     rem_r += sum_r + tail_r;
     rem_i += sum_i + tail_i;
-    for (int l = 0; l < kLanes; ++l) {
+    for (int l = 0; l < L; ++l) {
       bound[l] += std::sqrt(last_r[l] * last_r[l] + last_i[l] * last_i[l]) +
                   std::sqrt(tail_r[l] * tail_r[l] + tail_i[l] * tail_i[l]);
     }
@@ -854,42 +874,69 @@ BlockBase make_block_base(const CaseData& q, const double* deltas, int lanes) {
   const Lanes total_r = closed_r + rem_r, total_i = closed_i + rem_i;
   const double sign = downstream ? 1.0 : -1.0;
   Lanes singular_r, singular_i;
-  load_lanes(singular_r, block.singular_r);
-  load_lanes(singular_i, block.singular_i);
+  load_lanes(singular_r, block.singular_r + offset);
+  load_lanes(singular_i, block.singular_i + offset);
   const Lanes g_r = -sign * total_i - singular_r;
   const Lanes g_i = sign * total_r - singular_i;
-  for (int l = 0; l < lanes; ++l) out[l] = {cd(g_r[l], g_i[l]), bound[l]};
+  for (int l = 0; l < lanes; ++l) out[offset + l] = {cd(g_r[l], g_i[l]), bound[l]};
 }
 
 // The same code for AVX-512 (one vector register per Lanes) and for the
 // baseline instruction set, chosen once at run time. (GCC's target_clones
 // would lower the lane comparisons to scalar code in every clone.)
+// One function per instruction set; each covers the block in chunks of its
+// vector length.
+template <int L>
+[[gnu::always_inline]] inline void kernel_smooth_block(const CaseData& q, ModeTable& modes,
+                                                       const BlockBase& block, double eps,
+                                                       long max_modes, KernelResult* out) {
+  for (int offset = 0; offset < block.lanes; offset += L)
+    kernel_smooth_lanes_body<L>(q, modes, block, offset, eps, max_modes, out);
+}
 [[gnu::target("arch=x86-64-v4")]] void kernel_smooth_lanes_avx512(const CaseData& q,
                                                                   ModeTable& modes,
                                                                   const BlockBase& block,
                                                                   double eps, long max_modes,
                                                                   KernelResult* out) {
-  kernel_smooth_lanes_body(q, modes, block, eps, max_modes, out);
+  kernel_smooth_block<8>(q, modes, block, eps, max_modes, out);
+}
+[[gnu::target("arch=x86-64-v3")]] void kernel_smooth_lanes_avx2(const CaseData& q, ModeTable& modes,
+                                                                const BlockBase& block, double eps,
+                                                                long max_modes, KernelResult* out) {
+  kernel_smooth_block<4>(q, modes, block, eps, max_modes, out);
 }
 void kernel_smooth_lanes_baseline(const CaseData& q, ModeTable& modes, const BlockBase& block,
                                   double eps, long max_modes, KernelResult* out) {
-  kernel_smooth_lanes_body(q, modes, block, eps, max_modes, out);
+  kernel_smooth_block<2>(q, modes, block, eps, max_modes, out);
 }
-// True when this processor runs the AVX-512 clones; the environment
-// variable ASTROMIC_NO_AVX512 (set, not "0") forces the baseline ones, so that
-// the tests can check both.
-bool has_avx512() {
-  const char* forced = std::getenv("ASTROMIC_NO_AVX512");
-  if (forced && *forced && std::string(forced) != "0") return false;
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-         __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw") &&
-         __builtin_cpu_supports("avx512cd");
+
+// The instruction set of the vectorised parts: 3 AVX-512, 2 AVX2 with FMA,
+// 1 the baseline. The environment variable ASTROMIC_SIMD ("avx512", "avx2"
+// or "baseline") caps it, so that the tests can check every version.
+int simd_level() {
+  static const int level = [] {
+    __builtin_cpu_init();
+    int best = 1;
+    if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) best = 2;
+    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+        __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw") &&
+        __builtin_cpu_supports("avx512cd"))
+      best = 3;
+    const char* cap = std::getenv("ASTROMIC_SIMD");
+    if (cap && std::string(cap) == "avx2") best = std::min(best, 2);
+    if (cap && std::string(cap) == "baseline") best = 1;
+    return best;
+  }();
+  return level;
 }
+
+// The version of `name` for the processor, picked once.
+#define ASTROMIC_SMITH_PICK(name) \
+  (simd_level() == 3 ? &name##_avx512 : simd_level() == 2 ? &name##_avx2 : &name##_baseline)
+
 void kernel_smooth_lanes(const CaseData& q, ModeTable& modes, const BlockBase& block, double eps,
                          long max_modes, KernelResult* out) {
-  static const auto implementation =
-      has_avx512() ? &kernel_smooth_lanes_avx512 : &kernel_smooth_lanes_baseline;
+  static const auto implementation = ASTROMIC_SMITH_PICK(kernel_smooth_lanes);
   implementation(q, modes, block, eps, max_modes, out);
 }
 
@@ -935,16 +982,18 @@ const std::vector<double>& chebyshev_transform(int m) {
 
 // sum_n coef[n] T_n(u) at `count` points u (Clenshaw), kLanes x kBlocks at a
 // time so that the recurrences overlap; inlined per instruction set below.
+template <int L>
 [[gnu::always_inline]] inline void chebyshev_sum_body(const double* coef_r, const double* coef_i,
                                                       int degree, const double* u, double* out_r,
                                                       double* out_i, std::size_t count) {
-  constexpr std::size_t kBlocks = 4, kStep = kBlocks * kLanes;
+  using Lanes = Vec<L>;
+  constexpr std::size_t kBlocks = 32 / L, kStep = kBlocks * L;
   for (std::size_t start = 0; start < count; start += kStep) {
     Lanes x[kBlocks] = {}, b1r[kBlocks] = {}, b1i[kBlocks] = {}, b2r[kBlocks] = {},
           b2i[kBlocks] = {};
     for (std::size_t b = 0; b < kBlocks; ++b) {
-      for (std::size_t l = 0; l < kLanes; ++l) {
-        const std::size_t index = start + b * kLanes + l;
+      for (std::size_t l = 0; l < static_cast<std::size_t>(L); ++l) {
+        const std::size_t index = start + b * static_cast<std::size_t>(L) + l;
         x[b][l] = index < count ? u[index] : 0.0;
       }
     }
@@ -963,8 +1012,8 @@ const std::vector<double>& chebyshev_transform(int m) {
     for (std::size_t b = 0; b < kBlocks; ++b) {
       const Lanes sum_r = coef_r[0] + x[b] * b1r[b] - b2r[b];
       const Lanes sum_i = coef_i[0] + x[b] * b1i[b] - b2i[b];
-      for (std::size_t l = 0; l < kLanes; ++l) {
-        const std::size_t index = start + b * kLanes + l;
+      for (std::size_t l = 0; l < static_cast<std::size_t>(L); ++l) {
+        const std::size_t index = start + b * static_cast<std::size_t>(L) + l;
         if (index < count) {
           out_r[index] = sum_r[l];
           out_i[index] = sum_i[l];
@@ -977,15 +1026,21 @@ const std::vector<double>& chebyshev_transform(int m) {
                                                             const double* coef_i, int degree,
                                                             const double* u, double* out_r,
                                                             double* out_i, std::size_t count) {
-  chebyshev_sum_body(coef_r, coef_i, degree, u, out_r, out_i, count);
+  chebyshev_sum_body<8>(coef_r, coef_i, degree, u, out_r, out_i, count);
+}
+[[gnu::target("arch=x86-64-v3")]] void chebyshev_sum_avx2(const double* coef_r,
+                                                          const double* coef_i, int degree,
+                                                          const double* u, double* out_r,
+                                                          double* out_i, std::size_t count) {
+  chebyshev_sum_body<4>(coef_r, coef_i, degree, u, out_r, out_i, count);
 }
 void chebyshev_sum_baseline(const double* coef_r, const double* coef_i, int degree, const double* u,
                             double* out_r, double* out_i, std::size_t count) {
-  chebyshev_sum_body(coef_r, coef_i, degree, u, out_r, out_i, count);
+  chebyshev_sum_body<2>(coef_r, coef_i, degree, u, out_r, out_i, count);
 }
 void chebyshev_sum(const double* coef_r, const double* coef_i, int degree, const double* u,
                    double* out_r, double* out_i, std::size_t count) {
-  static const auto implementation = has_avx512() ? &chebyshev_sum_avx512 : &chebyshev_sum_baseline;
+  static const auto implementation = ASTROMIC_SMITH_PICK(chebyshev_sum);
   implementation(coef_r, coef_i, degree, u, out_r, out_i, count);
 }
 
@@ -996,12 +1051,13 @@ void chebyshev_sum(const double* coef_r, const double* coef_i, int degree, const
 // never read again. Returns false if A is singular. For the collocation
 // systems here (n <= 32, two right-hand sides) this is several times faster
 // than LAPACK's zgesv, whose call overhead dominates at this size.
-[[gnu::always_inline]] inline bool solve_augmented_body(Lanes* re, Lanes* im, int n, int rhs,
-                                                        int width) {
-  // The same storage as doubles (GCC vector types alias their elements).
-  double* const flat_r = reinterpret_cast<double*>(re);
-  double* const flat_i = reinterpret_cast<double*>(im);
-  const int row_length = width * kLanes;
+template <int L>
+[[gnu::always_inline]] inline bool solve_augmented_body(double* flat_r, double* flat_i, int n,
+                                                        int rhs, int row_length) {
+  using Lanes = Vec<L>;
+  Lanes* const re = reinterpret_cast<Lanes*>(flat_r);
+  Lanes* const im = reinterpret_cast<Lanes*>(flat_i);
+  const int width = row_length / L;
   const auto element = [&](Lanes* rows, int, int i, int j) -> double& {
     return (rows == re ? flat_r : flat_i)[i * row_length + j];
   };
@@ -1033,7 +1089,7 @@ void chebyshev_sum(const double* coef_r, const double* coef_i, int degree, const
       const double a_r = element(re, width, i, k), a_i = element(im, width, i, k);
       const double l_r = a_r * inv_r - a_i * inv_i;
       const double l_i = a_r * inv_i + a_i * inv_r;
-      for (int v = k / kLanes; v < width; ++v) {
+      for (int v = k / L; v < width; ++v) {
         target_r[v] -= l_r * row_r[v] - l_i * row_i[v];
         target_i[v] -= l_r * row_i[v] + l_i * row_r[v];
       }
@@ -1056,17 +1112,20 @@ void chebyshev_sum(const double* coef_r, const double* coef_i, int degree, const
   }
   return true;
 }
-[[gnu::target("arch=x86-64-v4")]] bool solve_augmented_avx512(Lanes* re, Lanes* im, int n, int rhs,
-                                                              int width) {
-  return solve_augmented_body(re, im, n, rhs, width);
+[[gnu::target("arch=x86-64-v4")]] bool solve_augmented_avx512(double* re, double* im, int n,
+                                                              int rhs, int row_length) {
+  return solve_augmented_body<8>(re, im, n, rhs, row_length);
 }
-bool solve_augmented_baseline(Lanes* re, Lanes* im, int n, int rhs, int width) {
-  return solve_augmented_body(re, im, n, rhs, width);
+[[gnu::target("arch=x86-64-v3")]] bool solve_augmented_avx2(double* re, double* im, int n, int rhs,
+                                                            int row_length) {
+  return solve_augmented_body<4>(re, im, n, rhs, row_length);
 }
-bool solve_augmented(Lanes* re, Lanes* im, int n, int rhs, int width) {
-  static const auto implementation =
-      has_avx512() ? &solve_augmented_avx512 : &solve_augmented_baseline;
-  return implementation(re, im, n, rhs, width);
+bool solve_augmented_baseline(double* re, double* im, int n, int rhs, int row_length) {
+  return solve_augmented_body<2>(re, im, n, rhs, row_length);
+}
+bool solve_augmented(double* re, double* im, int n, int rhs, int row_length) {
+  static const auto implementation = ASTROMIC_SMITH_PICK(solve_augmented);
+  return implementation(re, im, n, rhs, row_length);
 }
 
 // out += column * (value_r, value_i), vectorised per instruction set.
@@ -1086,14 +1145,18 @@ bool solve_augmented(Lanes* re, Lanes* im, int n, int rhs, int width) {
                                                                 std::size_t size) {
   add_scaled_column_body(column, value_r, value_i, out_r, out_i, size);
 }
+[[gnu::target("arch=x86-64-v3")]] void add_scaled_column_avx2(const double* column, double value_r,
+                                                              double value_i, double* out_r,
+                                                              double* out_i, std::size_t size) {
+  add_scaled_column_body(column, value_r, value_i, out_r, out_i, size);
+}
 void add_scaled_column_baseline(const double* column, double value_r, double value_i, double* out_r,
                                 double* out_i, std::size_t size) {
   add_scaled_column_body(column, value_r, value_i, out_r, out_i, size);
 }
 void add_scaled_column(const double* column, double value_r, double value_i, double* out_r,
                        double* out_i, std::size_t size) {
-  static const auto implementation =
-      has_avx512() ? &add_scaled_column_avx512 : &add_scaled_column_baseline;
+  static const auto implementation = ASTROMIC_SMITH_PICK(add_scaled_column);
   implementation(column, value_r, value_i, out_r, out_i, size);
 }
 
@@ -1346,7 +1409,9 @@ SmithCascade::SmithCascade(SmithOptions options) : options_(options) {
   }
 }
 
-const char* SmithCascade::instruction_set() { return has_avx512() ? "avx512" : "baseline"; }
+const char* SmithCascade::instruction_set() {
+  return simd_level() == 3 ? "avx512" : simd_level() == 2 ? "avx2" : "baseline";
+}
 
 SmithCascade::TailExpansion SmithCascade::tail_expansion(const AeroCase& c, int rho) {
   const CaseData q = make_case_data(c);
@@ -1511,8 +1576,6 @@ SmithCascade::Solution SmithCascade::solve(const AeroCase& c, const Grid& grid,
   double* const flat_r =
       static_cast<double*>(std::align(64, 2 * doubles * sizeof(double), start, space));
   double* const flat_i = flat_r + doubles;
-  Lanes* const aug_r = reinterpret_cast<Lanes*>(flat_r);
-  Lanes* const aug_i = reinterpret_cast<Lanes*>(flat_i);
   for (int i = 0; i < n; ++i) {
     double* row_r = flat_r + static_cast<std::size_t>(i) * row_length;
     double* row_i = flat_i + static_cast<std::size_t>(i) * row_length;
@@ -1526,7 +1589,7 @@ SmithCascade::Solution SmithCascade::solve(const AeroCase& c, const Grid& grid,
     row_r[n + 1] = -1.0;  // pitch alpha = 1 (LE up): v = -1 - i k (x - a)
     row_i[n + 1] = -q.k * (grid.x[i] - c.pivot);
   }
-  if (!solve_augmented(aug_r, aug_i, n, kRhs, width))
+  if (!solve_augmented(flat_r, flat_i, n, kRhs, static_cast<int>(row_length)))
     throw ConvergenceError("smith_subsonic: singular collocation system");
   const auto g = [&](int j, int col) {
     const std::size_t at =

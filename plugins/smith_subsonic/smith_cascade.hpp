@@ -54,8 +54,9 @@ class SmithCascade {
 
   const SmithOptions& options() const { return options_; }
 
-  /// "avx512" or "baseline": the instruction set of the vectorised kernel
-  /// sums, Clenshaw sums and LU (ASTROMIC_NO_AVX512=1 forces "baseline").
+  /// "avx512", "avx2" or "baseline": the instruction set of the vectorised kernel
+  /// sums, Clenshaw sums and LU; the environment variable ASTROMIC_SIMD
+  /// ("avx2", "baseline") caps it.
   static const char* instruction_set();
 
   /// Collocation grid (public for tests of the quadrature identities).

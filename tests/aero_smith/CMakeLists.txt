@@ -16,10 +16,11 @@ add_executable(test_aero_smith
 target_link_libraries(test_aero_smith PRIVATE
   astromic_smith_subsonic_static astromic_smith_core Eigen3::Eigen Boost::headers GTest::gtest_main Threads::Threads)
 gtest_discover_tests(test_aero_smith DISCOVERY_TIMEOUT 60)
-# The same physics on the baseline instruction set (the code without the
-# AVX-512 clones, as on processors that lack AVX-512).
-add_test(NAME SmithBaselineInstructionSet
-  COMMAND test_aero_smith
-    --gtest_filter=SmithLimits.*:SmithCascade.*:SmithResonance.*:SmithConvergence.*:SmithVortexLattice.*:SmithPossio.CompressibleCascadesMatchIndependentSolver:SmithCutOn.CascadesWithPropagatingModesMatchCausalReference:SmithKernel.*)
-set_tests_properties(SmithBaselineInstructionSet PROPERTIES ENVIRONMENT ASTROMIC_NO_AVX512=1
-  TIMEOUT 300)
+# The same physics on the other instruction sets of the vectorised code
+# (as on processors without AVX-512, or without AVX2).
+set(smith_physics_tests
+  "SmithLimits.*:SmithCascade.*:SmithResonance.*:SmithConvergence.*:SmithVortexLattice.*:SmithPossio.CompressibleCascadesMatchIndependentSolver:SmithCutOn.CascadesWithPropagatingModesMatchCausalReference:SmithKernel.*")
+foreach(simd avx2 baseline)
+  add_test(NAME SmithOn_${simd} COMMAND test_aero_smith --gtest_filter=${smith_physics_tests})
+  set_tests_properties(SmithOn_${simd} PROPERTIES ENVIRONMENT ASTROMIC_SIMD=${simd} TIMEOUT 300)
+endforeach()

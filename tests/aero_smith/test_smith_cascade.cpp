@@ -118,17 +118,19 @@ TEST(SmithCascade, PhasesOfAStripShareNothingThatChangesTheResult) {
   EXPECT_EQ(cold.error_estimate, warm.error_estimate);
 }
 
-// The kernel sums, Clenshaw sums and LU have an AVX-512 and a baseline
-// version; ctest runs the physics tests a second time with
-// ASTROMIC_NO_AVX512=1 (test SmithBaselineInstructionSet), and this test
-// checks that the variable takes effect there.
+// The kernel sums, Clenshaw sums and LU have AVX-512, AVX2 and baseline
+// versions; ctest runs the physics tests again with ASTROMIC_SIMD=avx2 and
+// =baseline (tests SmithOn_avx2, SmithOn_baseline), and this test checks that
+// the variable takes effect there.
 TEST(SmithCascade, InstructionSetFollowsTheEnvironment) {
-  const char* forced = std::getenv("ASTROMIC_NO_AVX512");
+  const char* cap = std::getenv("ASTROMIC_SIMD");
   const std::string active = SmithCascade::instruction_set();
-  if (forced && std::string(forced) == "1") {
+  if (cap && std::string(cap) == "baseline") {
     EXPECT_EQ(active, "baseline");
+  } else if (cap && std::string(cap) == "avx2") {
+    EXPECT_TRUE(active == "avx2" || active == "baseline") << active;
   } else {
-    EXPECT_TRUE(active == "avx512" || active == "baseline") << active;
+    EXPECT_TRUE(active == "avx512" || active == "avx2" || active == "baseline") << active;
   }
 }
 

@@ -1202,10 +1202,11 @@ class KernelInterpolant {
     std::size_t visited = 0;
     // Chebyshev-Lobatto points u_i = cos(pi i / m): doubling m keeps the
     // kernel values already computed (every second point). The first m is
-    // half the predicted degree, so the prediction is usually the second.
+    // the predicted degree, with m + 1 a whole number of kernel blocks.
     std::vector<cd> values;
     tail_bound_ = 0.0;
-    const int first = 4 * std::max(2, (predicted_degree(q, lo, eps) + 7) / 8);
+    const int first =
+        std::max(2 * kLanes, kLanes * ((predicted_degree(q, lo, eps) + kLanes) / kLanes)) - 1;
     for (int m = first;; m *= 2) {
       const std::vector<double>& points = lobatto_points(m);
       std::vector<cd> next(static_cast<std::size_t>(m + 1));

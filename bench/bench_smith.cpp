@@ -1,10 +1,13 @@
 // Benchmarks of the smith_subsonic aerodynamics: one evaluation (four
 // coefficients at the default tolerance 1e-6) and the blade set of the
 // Kaza & Kielb rotor (8 stations x 28 interblade phase angles, subsonic
-// station parameters in the range of seed-notes.md).
+// station parameters in the range of seed-notes.md). The instruction set of
+// the vectorised parts is SmithCascade::instruction_set() (ASTROMIC_SIMD
+// caps it).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <thread>
 
 #include "smith_cascade.hpp"
 
@@ -59,18 +62,51 @@ void BM_SmithIncompressibleEvaluation(benchmark::State& state) {
 }
 BENCHMARK(BM_SmithIncompressibleEvaluation)->Unit(benchmark::kMillisecond);
 
-void BM_SmithBladeSet8x28(benchmark::State& state) {
-  const astromic::smith::SmithCascade cascade;
-  for (auto _ : state) {
-    for (int station = 0; station < 8; ++station) {
-      for (int phase = 0; phase < 28; ++phase) {
-        benchmark::DoNotOptimize(cascade.evaluate(station_case(station, phase)));
-      }
-    }
+// The blade set as a flutter iteration sees it: every pass is at a new
+// reduced frequency (k scaled by 1 + 1e-6 per pass), so that nothing comes
+// from the per-strip parts of the previous pass. Cases [begin, end) of the
+// 224, strip by strip.
+void evaluate_blade_set(const astromic::smith::SmithCascade& cascade, double k_scale, int begin,
+                        int end) {
+  for (int index = begin; index < end; ++index) {
+    astromic::AeroCase c = station_case(index / 28, index % 28);
+    c.reduced_frequency *= k_scale;
+    benchmark::DoNotOptimize(cascade.evaluate(c));
   }
 }
-BENCHMARK(BM_SmithBladeSet8x28)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+void BM_SmithBladeSet8x28(benchmark::State& state) {
+  const astromic::smith::SmithCascade cascade;
+  int pass = 0;
+  for (auto _ : state) evaluate_blade_set(cascade, 1.0 + 1e-6 * (++pass), 0, 224);
+}
+BENCHMARK(BM_SmithBladeSet8x28)->Unit(benchmark::kMillisecond)->Iterations(20);
+
+// The same on both cores, split as the framework's aero matrix builder does
+// (a fresh thread per half; wall time is the figure).
+void BM_SmithBladeSet8x28TwoThreads(benchmark::State& state) {
+  const astromic::smith::SmithCascade cascade;
+  int pass = 0;
+  for (auto _ : state) {
+    const double k_scale = 1.0 + 1e-6 * (++pass);
+    std::thread other([&] { evaluate_blade_set(cascade, k_scale, 112, 224); });
+    evaluate_blade_set(cascade, k_scale, 0, 112);
+    other.join();
+  }
+}
+BENCHMARK(BM_SmithBladeSet8x28TwoThreads)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(20)
+    ->UseRealTime();
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::AddCustomContext("smith_instruction_set",
+                              astromic::smith::SmithCascade::instruction_set());
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

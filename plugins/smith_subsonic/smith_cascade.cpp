@@ -947,37 +947,46 @@ KernelResult kernel_smooth(const CaseData& q, ModeTable& modes, double delta, do
   return out;
 }
 
-// cos(pi i / m), i = 0..m (Chebyshev-Lobatto points), per thread.
+// Tables that depend on m only, made once per process and never changed
+// (std::map nodes do not move, so the references stay valid).
+template <typename Make>
+const std::vector<double>& table_for(std::map<int, std::vector<double>>& tables, int m, Make make) {
+  static std::mutex guard;
+  std::lock_guard<std::mutex> lock(guard);
+  std::vector<double>& table = tables[m];
+  if (table.empty()) table = make(m);
+  return table;
+}
+
+// cos(pi i / m), i = 0..m (Chebyshev-Lobatto points).
 const std::vector<double>& lobatto_points(int m) {
-  thread_local std::map<int, std::vector<double>> cache;
-  std::vector<double>& points = cache[m];
-  if (points.empty()) {
-    points.resize(static_cast<std::size_t>(m + 1));
-    for (int i = 0; i <= m; ++i) points[static_cast<std::size_t>(i)] = std::cos(kPi * i / m);
-  }
-  return points;
+  static std::map<int, std::vector<double>> tables;
+  return table_for(tables, m, [](int mm) {
+    std::vector<double> points(static_cast<std::size_t>(mm + 1));
+    for (int i = 0; i <= mm; ++i) points[static_cast<std::size_t>(i)] = std::cos(kPi * i / mm);
+    return points;
+  });
 }
 
 // The (m + 1) x (m + 1) matrix that maps values at the Lobatto points to
 // Chebyshev coefficients, a_n = (2/m) sum'' f_i cos(pi n i / m) (a_0 and
-// a_m halved), stored by columns (element [i (m + 1) + n]), per thread.
+// a_m halved), stored by columns (element [i (m + 1) + n]).
 const std::vector<double>& chebyshev_transform(int m) {
-  thread_local std::map<int, std::vector<double>> cache;
-  std::vector<double>& matrix = cache[m];
-  if (matrix.empty()) {
-    const std::size_t size = static_cast<std::size_t>(m + 1);
-    matrix.resize(size * size);
-    for (int n = 0; n <= m; ++n) {
-      const double outer = ((n == 0 || n == m) ? 1.0 : 2.0) / static_cast<double>(m);
-      for (int i = 0; i <= m; ++i) {
-        const double inner = (i == 0 || i == m) ? 0.5 : 1.0;
-        const long turn = (static_cast<long>(n) * i) % (2 * m);
+  static std::map<int, std::vector<double>> tables;
+  return table_for(tables, m, [](int mm) {
+    const std::size_t size = static_cast<std::size_t>(mm + 1);
+    std::vector<double> matrix(size * size);
+    for (int n = 0; n <= mm; ++n) {
+      const double outer = ((n == 0 || n == mm) ? 1.0 : 2.0) / static_cast<double>(mm);
+      for (int i = 0; i <= mm; ++i) {
+        const double inner = (i == 0 || i == mm) ? 0.5 : 1.0;
+        const long turn = (static_cast<long>(n) * i) % (2 * mm);
         matrix[static_cast<std::size_t>(i) * size + static_cast<std::size_t>(n)] =
-            outer * inner * std::cos(kPi * static_cast<double>(turn) / m);
+            outer * inner * std::cos(kPi * static_cast<double>(turn) / mm);
       }
     }
-  }
-  return matrix;
+    return matrix;
+  });
 }
 
 // sum_n coef[n] T_n(u) at `count` points u (Clenshaw), kLanes x kBlocks at a

@@ -42,13 +42,6 @@ inline cd log_finite(cd z) {
 }
 inline double abs_finite(cd z) { return std::sqrt(std::norm(z)); }
 
-cd expm1_complex(cd mu) {
-  if (std::norm(mu) < 1e-6) {
-    return mu * (1.0 + mu * (0.5 + mu * (1.0 / 6.0 + mu * (1.0 / 24.0 + mu / 120.0))));
-  }
-  return exp_finite(mu) - 1.0;
-}
-
 std::string format_number(double value) {
   std::ostringstream out;
   out.precision(6);
@@ -164,102 +157,56 @@ void make_tail_series(CaseData& q) {
   }
 }
 
-// Li_p(u) / u for p = 0..kTailOrder, u = exp(mu), Re mu < 0, given 1 - u
-// accurately. Li_0 = u / (1 - u) and Li_1 = -log(1 - u); for p >= 2 the
-// power series when |u| < 1/2, else the expansion about u = 1,
+// Li_p(u) / u for p = 0..kTailOrder, u = exp(mu), Re mu < 0 (used by
+// family_bases_lanes). Li_0 = u / (1 - u) and Li_1 = -log(1 - u); for
+// p >= 2 the power series when |u| < 1/2, else the expansion about u = 1,
 //   Li_p(e^mu) = sum_{n=0}^{p-2} zeta(p-n) mu^n / n! + mu^{p-1}/(p-1)! (H_{p-1} - log(-mu))
 //              - mu^p / (2 p!) + sum_{n odd} zeta(-n) mu^{n+p} / (n+p)!
 // (convergent for |mu| < 2 pi), with mu reduced to |Im mu| <= pi.
-void polylog_over_u(cd mu, cd u, cd one_minus_u, cd out[kTailOrder + 1]) {
-  static_assert(kTailOrder >= 2 && kTailOrder <= 5, "zeta values below reach Li_5");
-  constexpr int kHigher = kTailOrder - 1;  // p = 2..kTailOrder
-  out[0] = 1.0 / one_minus_u;
-  out[1] = -log_finite(one_minus_u) / u;
-  if (std::norm(u) < 0.25) {
-    constexpr int kMaxTerms = 60;
-    struct Powers {
-      double inv[kMaxTerms + 1][kHigher];  // j^-p, p = 2..kTailOrder
-      Powers() {
-        for (int j = 1; j <= kMaxTerms; ++j) {
-          double v = 1.0 / j;
-          for (int p = 2; p <= kTailOrder; ++p) inv[j][p - 2] = (v /= j);
-        }
-      }
-    };
-    static const Powers powers;
-    cd power = 1.0;  // u^(j-1)
-    cd sums[kHigher] = {};
-    for (int j = 1; j <= kMaxTerms; ++j) {
-      for (int p = 2; p <= kTailOrder; ++p) sums[p - 2] += power * powers.inv[j][p - 2];
-      // The largest term left, |u|^j / j^2, is below 1e-16.
-      if (std::norm(power) * (powers.inv[j][0] * powers.inv[j][0]) < 1e-32) break;
-      power *= u;
-    }
-    for (int p = 2; p <= kTailOrder; ++p) out[p] = sums[p - 2];
-    return;
-  }
-  // zeta(-n) / (n + p)! for odd n (zero for even n >= 2).
-  constexpr int kTerms = 36;  // n = 1, 3, ..., 71
-  struct Table {
-    double coef[kHigher][kTerms];
-    Table() {
-      for (int i = 0; i < kTerms; ++i) {
-        const int n = 2 * i + 1;
-        // zeta(-n) = (-1)^{(n+1)/2} 2 n! zeta(n + 1) / (2 pi)^{n+1}
-        // Euler-Maclaurin after 50 terms, through B_6: the next term is below
-        // 1e-16 for s = n + 1 >= 2.
-        const double sz = n + 1.0, top = 50.0;
-        double zeta = std::pow(top, 1.0 - sz) / (sz - 1.0) - 0.5 * std::pow(top, -sz) +
-                      sz / 12.0 * std::pow(top, -sz - 1.0) -
-                      sz * (sz + 1.0) * (sz + 2.0) / 720.0 * std::pow(top, -sz - 3.0) +
-                      sz * (sz + 1.0) * (sz + 2.0) * (sz + 3.0) * (sz + 4.0) / 30240.0 *
-                          std::pow(top, -sz - 5.0);
-        for (int m = 1; m <= 50; ++m) zeta += std::pow(static_cast<double>(m), -sz);
-        // n! / (2 pi)^{n+1} / (n + p)! = 1 / ((2 pi)^{n+1} (n+1) ... (n+p))
-        double value = ((i % 2) == 0 ? -2.0 : 2.0) * zeta / std::pow(kTwoPi, n + 1);
-        for (int p = 1; p <= kTailOrder; ++p) {
-          value /= (n + p);
-          if (p >= 2) coef[p - 2][i] = value;
-        }
+constexpr int kSeriesTerms = 60;
+struct PolylogTable {
+  static constexpr int kTerms = 36;                    // odd n = 1, 3, ..., 71
+  double coef[kTailOrder - 1][kTerms];                 ///< zeta(-n) / (n + p)!, p = 2..kTailOrder
+  double inverse_power[kSeriesTerms + 1][kTailOrder];  ///< j^-p, p = 1..kTailOrder
+  PolylogTable() {
+    for (int i = 0; i < kTerms; ++i) {
+      const int n = 2 * i + 1;
+      // zeta(-n) = (-1)^{(n+1)/2} 2 n! zeta(n + 1) / (2 pi)^{n+1}
+      // Euler-Maclaurin after 50 terms, through B_6: the next term is below
+      // 1e-16 for s = n + 1 >= 2.
+      const double sz = n + 1.0, top = 50.0;
+      double zeta = std::pow(top, 1.0 - sz) / (sz - 1.0) - 0.5 * std::pow(top, -sz) +
+                    sz / 12.0 * std::pow(top, -sz - 1.0) -
+                    sz * (sz + 1.0) * (sz + 2.0) / 720.0 * std::pow(top, -sz - 3.0) +
+                    sz * (sz + 1.0) * (sz + 2.0) * (sz + 3.0) * (sz + 4.0) / 30240.0 *
+                        std::pow(top, -sz - 5.0);
+      for (int m = 1; m <= 50; ++m) zeta += std::pow(static_cast<double>(m), -sz);
+      // n! / (2 pi)^{n+1} / (n + p)! = 1 / ((2 pi)^{n+1} (n+1) ... (n+p))
+      double value = ((i % 2) == 0 ? -2.0 : 2.0) * zeta / std::pow(kTwoPi, n + 1);
+      for (int p = 1; p <= kTailOrder; ++p) {
+        value /= (n + p);
+        if (p >= 2) coef[p - 2][i] = value;
       }
     }
-  };
-  static const Table table;
-  // zeta(2) .. zeta(5) and the harmonic numbers H_1 .. H_4.
-  static constexpr double kZeta[6] = {0.0,
-                                      0.0,
-                                      1.6449340668482264365,
-                                      1.2020569031595942854,
-                                      1.0823232337111381915,
-                                      1.0369277551433699263};
-  static constexpr double kHarmonic[5] = {0.0, 1.0, 1.5, 11.0 / 6.0, 25.0 / 12.0};
-  const double turns = std::nearbyint(mu.imag() / kTwoPi);
-  const cd m = cd(mu.real(), mu.imag() - kTwoPi * turns);
-  const cd log_minus = log_finite(-m);
-  cd m_power[kTailOrder + 1];  // m^n / n!
-  m_power[0] = 1.0;
-  for (int n = 1; n <= kTailOrder; ++n) m_power[n] = m_power[n - 1] * m / static_cast<double>(n);
-  cd sums[kHigher] = {};
-  const cd m2 = m * m;
-  cd power = m2 * m;  // m^{n+2}, n = 1
-  for (int i = 0; i < kTerms; ++i) {
-    cd term = power;
-    for (int p = 2; p <= kTailOrder; ++p) {
-      sums[p - 2] += table.coef[p - 2][i] * term;
-      term *= m;
+    for (int p = 0; p < kTailOrder; ++p) inverse_power[0][p] = 0.0;
+    for (int j = 1; j <= kSeriesTerms; ++j) {
+      double v = 1.0;
+      for (int p = 1; p <= kTailOrder; ++p) inverse_power[j][p - 1] = (v /= j);
     }
-    if (std::norm(table.coef[0][i] * power) < 1e-32) break;
-    power *= m2;
   }
-  for (int p = 2; p <= kTailOrder; ++p) {
-    cd li = 0.0;
-    for (int n = 0; n <= p - 2; ++n) li += kZeta[p - n] * m_power[n];
-    li += m_power[p - 1] * (kHarmonic[p - 1] - log_minus);
-    li -= 0.5 * m_power[p];
-    li += sums[p - 2];
-    out[p] = li / u;
-  }
+};
+const PolylogTable& polylog_table() {
+  static const PolylogTable table;
+  return table;
 }
+// zeta(2) .. zeta(5) and the harmonic numbers H_1 .. H_4.
+constexpr double kZeta[6] = {0.0,
+                             0.0,
+                             1.6449340668482264365,
+                             1.2020569031595942854,
+                             1.0823232337111381915,
+                             1.0369277551433699263};
+constexpr double kHarmonic[5] = {0.0, 1.0, 1.5, 11.0 / 6.0, 25.0 / 12.0};
 
 CaseData make_case_data(const AeroCase& c) {
   CaseData q{};
@@ -458,56 +405,6 @@ struct KernelResult {
   double tail_bound;
 };
 
-// What a family does not owe to the phase: u, the series T_n(delta) and
-// Li_p(u) / u depend on the strip (M, k, geometry) and delta only, so the
-// phases of a strip share them at the interpolants' samples.
-struct FamilyBase {
-  cd u, one_minus_u;
-  cd t[kTailOrder + 1];
-  cd li[kTailOrder + 1];
-  cd shift_factor;  ///< exp(rho shift delta / w): the phase-free part of the prefactor
-};
-
-FamilyBase make_family_base(const CaseData& q, double delta, double sgn, int side) {
-  FamilyBase f;
-  const cd inv_w = side == 0 ? q.inv_zbar : q.inv_z;
-  const cd mu = kI * (sgn * kTwoPi * delta) * inv_w;
-  f.one_minus_u = -expm1_complex(mu);
-  f.u = 1.0 - f.one_minus_u;
-  // exp(i delta sum_{n>=1} P_{n+1} t^n) as a series in t, then times the residue series.
-  const cd* p = q.tail_p[side];
-  cd x[kTailOrder + 1], ex[kTailOrder + 1];
-  x[0] = 0.0;
-  for (int n = 1; n <= kTailOrder; ++n) x[n] = kI * delta * p[n + 1];
-  ex[0] = 1.0;
-  for (int n = 1; n <= kTailOrder; ++n) {
-    cd acc = 0.0;
-    for (int m = 1; m <= n; ++m) acc += static_cast<double>(m) * x[m] * ex[n - m];
-    ex[n] = acc / static_cast<double>(n);
-  }
-  for (int n = 0; n <= kTailOrder; ++n) {
-    f.t[n] = 0.0;
-    for (int m = 0; m <= n; ++m) f.t[n] += q.tail_r[side][m] * ex[n - m];
-  }
-  polylog_over_u(mu, f.u, f.one_minus_u, f.li);
-  const double rho = side == 0 ? 1.0 : -1.0;
-  f.shift_factor = exp_finite(rho * q.shift * delta * inv_w);
-  return f;
-}
-
-// The two families' bases at delta: j >= j0 (s > 0) and j < 0 (s < 0);
-// downstream poles are the upper ones (rho = sign s), upstream the lower
-// ones (rho = -sign s).
-// Also phase-free: the singular part of G subtracted at delta, and the
-// wake's exp(-i k delta).
-struct SampleBase {
-  double delta;
-  FamilyBase family[2];
-  cd singular;
-  cd wake_phase;
-  const FamilyBase& operator[](int i) const { return family[i]; }
-};
-
 // -beta / (2 pi delta) + sum_p log_coef[p] delta^p log|delta|
 cd singular_kernel(const CaseData& q, double delta) {
   const double log_delta = std::log(std::abs(delta));
@@ -518,15 +415,6 @@ cd singular_kernel(const CaseData& q, double delta) {
     power *= delta;
   }
   return singular;
-}
-
-SampleBase make_sample_base(const CaseData& q, double delta) {
-  const bool downstream = delta > 0.0;
-  return {delta,
-          {make_family_base(q, delta, 1.0, downstream ? 0 : 1),
-           make_family_base(q, delta, -1.0, downstream ? 1 : 0)},
-          singular_kernel(q, delta),
-          std::polar(1.0, -q.k * delta)};
 }
 
 // Samples of the kernel are evaluated kLanes at a time: the modes, their
@@ -553,7 +441,9 @@ template <int L>
 using Vec = typename VectorOf<L>::type;
 
 // The phase-free parts of kLanes samples (one block of kernel_smooth_lanes)
-// in lane order, made once per strip from their SampleBase.
+// in lane order, made once per strip: u, T_n(delta), Li_p(u) / u and the shift
+// factor exp(rho shift delta / w) of both families, the singular part of G
+// subtracted at delta, and the wake's exp(-i k delta).
 struct BlockBase {
   int lanes = 0;  ///< samples in use; the other lanes repeat the last one
   double delta[kLanes];
@@ -571,34 +461,6 @@ struct BlockBase {
     return true;
   }
 };
-
-BlockBase make_block_base(const CaseData& q, const double* deltas, int lanes) {
-  BlockBase block;
-  block.lanes = lanes;
-  for (int l = 0; l < kLanes; ++l) {
-    const double delta = deltas[std::min(l, lanes - 1)];
-    const SampleBase base = make_sample_base(q, delta);
-    block.delta[l] = delta;
-    for (int f = 0; f < 2; ++f) {
-      const FamilyBase& fb = base.family[f];
-      block.u_r[f][l] = fb.u.real();
-      block.u_i[f][l] = fb.u.imag();
-      for (int p = 0; p <= kTailOrder; ++p) {
-        block.t_r[f][p][l] = fb.t[p].real();
-        block.t_i[f][p][l] = fb.t[p].imag();
-        block.li_r[f][p][l] = fb.li[p].real();
-        block.li_i[f][p][l] = fb.li[p].imag();
-      }
-      block.shift_r[f][l] = fb.shift_factor.real();
-      block.shift_i[f][l] = fb.shift_factor.imag();
-    }
-    block.singular_r[l] = base.singular.real();
-    block.singular_i[l] = base.singular.imag();
-    block.wake_r[l] = base.wake_phase.real();
-    block.wake_i[l] = base.wake_phase.imag();
-  }
-  return block;
-}
 
 // A vector from its doubles (an unaligned load; an out-parameter, because a
 // by-value vector result has another ABI in other instruction sets).
@@ -651,6 +513,226 @@ template <typename V>
     er = nr;
   }
 }
+
+// expm1(x) for the lanes: a Taylor series of x / 2^k, then k doublings
+// e(2x) = e(x) (2 + e(x)), which keep the relative accuracy near x = 0.
+// `bound` is at least the largest |x|^2 of the lanes.
+template <typename V>
+[[gnu::always_inline]] inline void expm1_lanes(const V& xr, const V& xi, double bound, V& er,
+                                               V& ei) {
+  double x2 = bound;
+  int doublings = 0;
+  double scale = 1.0;
+  while (x2 >= 0.25) {
+    x2 *= 0.25;
+    scale *= 0.5;
+    ++doublings;
+  }
+  const int degree = taylor_degree(x2) + 1;
+  const V sr = xr * scale, si = xi * scale;
+  // x (1 + x/2 (1 + x/3 (... (1 + x/degree))))
+  er = V{} + 1.0;
+  ei = V{};
+  for (int d = degree; d >= 2; --d) {
+    const double inv = kInverse[d];
+    const V nr = 1.0 + inv * (sr * er - si * ei);
+    ei = inv * (sr * ei + si * er);
+    er = nr;
+  }
+  const V nr = sr * er - si * ei;
+  ei = sr * ei + si * er;
+  er = nr;
+  for (int k = 0; k < doublings; ++k) {
+    const V tr = er + 2.0, ti = ei;
+    const V pr = er * tr - ei * ti;
+    ei = er * ti + ei * tr;
+    er = pr;
+  }
+}
+
+template <typename V>
+[[gnu::always_inline]] inline void store_lanes(double* values, const V& v) {
+  std::memcpy(values, &v, sizeof v);
+}
+
+// The families' phase-free parts at lanes [offset, offset + L) of a block
+// whose deltas are set (docs/theory/smith-subsonic.md sec. 2): u, the series
+// T_n(delta), Li_p(u) / u and the shift factor. Li_p comes from its power
+// series where |u| < 1/2, else from the expansion about u = 1; a block that
+// has lanes of both kinds computes both and picks per lane.
+template <int L>
+[[gnu::always_inline]] inline void family_bases_lanes(const CaseData& q, BlockBase& block,
+                                                      int offset) {
+  using Lanes = Vec<L>;
+  static_assert(kTailOrder >= 2 && kTailOrder <= 5, "zeta values below reach Li_5");
+  Lanes delta;
+  load_lanes(delta, block.delta + offset);
+  const bool downstream = delta[0] > 0.0;
+  double max_delta2 = 0.0;
+  for (int l = 0; l < L; ++l) max_delta2 = std::max(max_delta2, delta[l] * delta[l]);
+  const PolylogTable& table = polylog_table();
+  for (int f = 0; f < 2; ++f) {
+    const double sgn = f == 0 ? 1.0 : -1.0;
+    const int side = (f == 0) == downstream ? 0 : 1;  // rho = +1 (w = zbar) or -1 (w = z)
+    const cd inv_w = side == 0 ? q.inv_zbar : q.inv_z;
+    // mu = i sgn 2 pi delta / w, u = e^mu
+    const double turn = sgn * kTwoPi;
+    const Lanes mu_r = (-turn * inv_w.imag()) * delta, mu_i = (turn * inv_w.real()) * delta;
+    Lanes e_r, e_i;  // u - 1
+    expm1_lanes(mu_r, mu_i, turn * turn * std::norm(inv_w) * max_delta2, e_r, e_i);
+    const Lanes u_r = 1.0 + e_r, u_i = e_i;
+    const Lanes u2 = u_r * u_r + u_i * u_i;
+    const Lanes inv_u_r = u_r / u2, inv_u_i = -u_i / u2;
+    // T(t, delta) = R(t) exp(i delta sum_{n>=1} P_{n+1} t^n) = sum_n T_n t^n
+    const cd* pole = q.tail_p[side];
+    Lanes x_r[kTailOrder + 1] = {}, x_i[kTailOrder + 1] = {};
+    for (int n = 1; n <= kTailOrder; ++n) {
+      x_r[n] = -pole[n + 1].imag() * delta;
+      x_i[n] = pole[n + 1].real() * delta;
+    }
+    Lanes ex_r[kTailOrder + 1] = {}, ex_i[kTailOrder + 1] = {};
+    ex_r[0] = Lanes{} + 1.0;
+    for (int n = 1; n <= kTailOrder; ++n) {
+      Lanes acc_r{}, acc_i{};
+      for (int m = 1; m <= n; ++m) {
+        acc_r += static_cast<double>(m) * (x_r[m] * ex_r[n - m] - x_i[m] * ex_i[n - m]);
+        acc_i += static_cast<double>(m) * (x_r[m] * ex_i[n - m] + x_i[m] * ex_r[n - m]);
+      }
+      ex_r[n] = acc_r * kInverse[n];
+      ex_i[n] = acc_i * kInverse[n];
+    }
+    for (int n = 0; n <= kTailOrder; ++n) {
+      Lanes t_r{}, t_i{};
+      for (int m = 0; m <= n; ++m) {
+        const double rr = q.tail_r[side][m].real(), ri = q.tail_r[side][m].imag();
+        t_r += rr * ex_r[n - m] - ri * ex_i[n - m];
+        t_i += rr * ex_i[n - m] + ri * ex_r[n - m];
+      }
+      store_lanes(block.t_r[f][n] + offset, t_r);
+      store_lanes(block.t_i[f][n] + offset, t_i);
+    }
+    // Li_0 / u = 1 / (1 - u) = -1 / e
+    Lanes li_r[kTailOrder + 1] = {}, li_i[kTailOrder + 1] = {};
+    const Lanes e2 = e_r * e_r + e_i * e_i;
+    li_r[0] = -e_r / e2;
+    li_i[0] = e_i / e2;
+    bool any_series = false, any_expansion = false;
+    for (int l = 0; l < L; ++l) (u2[l] < 0.25 ? any_series : any_expansion) = true;
+    Lanes series_r[kTailOrder + 1] = {}, series_i[kTailOrder + 1] = {};
+    if (any_series) {
+      // sum_{j>=1} u^(j-1) j^-p, p = 1..kTailOrder (p = 1: -log(1 - u) / u)
+      double largest = 0.0;  // max |u|^2 of the lanes that use the series
+      for (int l = 0; l < L; ++l)
+        if (u2[l] < 0.25) largest = std::max(largest, u2[l]);
+      Lanes power_r = Lanes{} + 1.0, power_i{};
+      double power2 = 1.0;
+      for (int j = 1; j <= kSeriesTerms; ++j) {
+        for (int p = 1; p <= kTailOrder; ++p) {
+          series_r[p] += table.inverse_power[j][p - 1] * power_r;
+          series_i[p] += table.inverse_power[j][p - 1] * power_i;
+        }
+        // The largest term left, |u|^j / j, is below 1e-16.
+        power2 *= largest;
+        if (power2 * table.inverse_power[j][0] * table.inverse_power[j][0] < 1e-32) break;
+        const Lanes nr = power_r * u_r - power_i * u_i;
+        power_i = power_r * u_i + power_i * u_r;
+        power_r = nr;
+      }
+    }
+    Lanes expansion_r[kTailOrder + 1] = {}, expansion_i[kTailOrder + 1] = {};
+    if (any_expansion) {
+      // m = mu reduced to |Im m| <= pi; the lanes that use the series get a
+      // harmless m = -1 here.
+      Lanes m_r{}, m_i{}, log_minus_r{}, log_minus_i{}, li1_r{}, li1_i{};
+      for (int l = 0; l < L; ++l) {
+        const bool use = u2[l] >= 0.25;
+        const double turns = std::nearbyint(mu_i[l] / kTwoPi);
+        const cd m = use ? cd(mu_r[l], mu_i[l] - kTwoPi * turns) : cd(-1.0, 0.0);
+        const cd log_minus = log_finite(-m);
+        // Li_1 = -log(1 - u) = -log(-e)
+        const cd li1 = use ? -log_finite(cd(-e_r[l], -e_i[l])) : cd(0.0);
+        m_r[l] = m.real();
+        m_i[l] = m.imag();
+        log_minus_r[l] = log_minus.real();
+        log_minus_i[l] = log_minus.imag();
+        li1_r[l] = li1.real();
+        li1_i[l] = li1.imag();
+      }
+      expansion_r[1] = li1_r * inv_u_r - li1_i * inv_u_i;
+      expansion_i[1] = li1_r * inv_u_i + li1_i * inv_u_r;
+      Lanes mp_r[kTailOrder + 1] = {}, mp_i[kTailOrder + 1] = {};  // m^n / n!
+      mp_r[0] = Lanes{} + 1.0;
+      for (int n = 1; n <= kTailOrder; ++n) {
+        mp_r[n] = (mp_r[n - 1] * m_r - mp_i[n - 1] * m_i) * kInverse[n];
+        mp_i[n] = (mp_r[n - 1] * m_i + mp_i[n - 1] * m_r) * kInverse[n];
+      }
+      double m2_max = 0.0;
+      for (int l = 0; l < L; ++l)
+        if (u2[l] >= 0.25) m2_max = std::max(m2_max, m_r[l] * m_r[l] + m_i[l] * m_i[l]);
+      const Lanes m2_r = m_r * m_r - m_i * m_i, m2_i = 2.0 * m_r * m_i;
+      Lanes power_r = m2_r * m_r - m2_i * m_i, power_i = m2_r * m_i + m2_i * m_r;  // m^3
+      double power2 = m2_max * m2_max * m2_max;
+      Lanes sums_r[kTailOrder + 1] = {}, sums_i[kTailOrder + 1] = {};
+      for (int i = 0; i < PolylogTable::kTerms; ++i) {
+        Lanes term_r = power_r, term_i = power_i;
+        for (int p = 2; p <= kTailOrder; ++p) {
+          sums_r[p] += table.coef[p - 2][i] * term_r;
+          sums_i[p] += table.coef[p - 2][i] * term_i;
+          const Lanes nr = term_r * m_r - term_i * m_i;
+          term_i = term_r * m_i + term_i * m_r;
+          term_r = nr;
+        }
+        if (table.coef[0][i] * table.coef[0][i] * power2 < 1e-32) break;
+        const Lanes nr = power_r * m2_r - power_i * m2_i;
+        power_i = power_r * m2_i + power_i * m2_r;
+        power_r = nr;
+        power2 *= m2_max * m2_max;
+      }
+      for (int p = 2; p <= kTailOrder; ++p) {
+        Lanes li_pr{}, li_pi{};
+        for (int n = 0; n <= p - 2; ++n) {
+          li_pr += kZeta[p - n] * mp_r[n];
+          li_pi += kZeta[p - n] * mp_i[n];
+        }
+        // + m^{p-1}/(p-1)! (H_{p-1} - log(-m)) - m^p / (2 p!) + the odd-zeta sum
+        const Lanes h_r = kHarmonic[p - 1] - log_minus_r, h_i = -log_minus_i;
+        li_pr += mp_r[p - 1] * h_r - mp_i[p - 1] * h_i - 0.5 * mp_r[p] + sums_r[p];
+        li_pi += mp_r[p - 1] * h_i + mp_i[p - 1] * h_r - 0.5 * mp_i[p] + sums_i[p];
+        expansion_r[p] = li_pr * inv_u_r - li_pi * inv_u_i;
+        expansion_i[p] = li_pr * inv_u_i + li_pi * inv_u_r;
+      }
+    }
+    for (int p = 1; p <= kTailOrder; ++p) {
+      li_r[p] = u2 < 0.25 ? series_r[p] : expansion_r[p];
+      li_i[p] = u2 < 0.25 ? series_i[p] : expansion_i[p];
+    }
+    for (int p = 0; p <= kTailOrder; ++p) {
+      store_lanes(block.li_r[f][p] + offset, li_r[p]);
+      store_lanes(block.li_i[f][p] + offset, li_i[p]);
+    }
+    store_lanes(block.u_r[f] + offset, u_r);
+    store_lanes(block.u_i[f] + offset, u_i);
+    // exp(rho shift delta / w)
+    const double rho_shift = (side == 0 ? 1.0 : -1.0) * q.shift;
+    Lanes s_r, s_i;
+    exp_lanes(Lanes((rho_shift * inv_w.real()) * delta), Lanes((rho_shift * inv_w.imag()) * delta),
+              rho_shift * rho_shift * std::norm(inv_w) * max_delta2, s_r, s_i);
+    store_lanes(block.shift_r[f] + offset, s_r);
+    store_lanes(block.shift_i[f] + offset, s_i);
+  }
+}
+
+template <int L>
+[[gnu::always_inline]] inline void family_bases_block(const CaseData& q, BlockBase& block) {
+  for (int offset = 0; offset < kLanes; offset += L) family_bases_lanes<L>(q, block, offset);
+}
+[[gnu::target("arch=x86-64-v4")]] void family_bases_avx512(const CaseData& q, BlockBase& block) {
+  family_bases_block<8>(q, block);
+}
+[[gnu::target("arch=x86-64-v3")]] void family_bases_avx2(const CaseData& q, BlockBase& block) {
+  family_bases_block<4>(q, block);
+}
+void family_bases_baseline(const CaseData& q, BlockBase& block) { family_bases_block<2>(q, block); }
 
 // G(delta) minus its singular part at `lanes` (<= kLanes) samples on one
 // side of delta = 0 (all of the same sign). Inlined into one function per
@@ -933,6 +1015,24 @@ int simd_level() {
 // The version of `name` for the processor, picked once.
 #define ASTROMIC_SMITH_PICK(name) \
   (simd_level() == 3 ? &name##_avx512 : simd_level() == 2 ? &name##_avx2 : &name##_baseline)
+
+BlockBase make_block_base(const CaseData& q, const double* deltas, int lanes) {
+  BlockBase block;
+  block.lanes = lanes;
+  for (int l = 0; l < kLanes; ++l) {
+    const double delta = deltas[std::min(l, lanes - 1)];
+    block.delta[l] = delta;
+    const cd singular = singular_kernel(q, delta);
+    block.singular_r[l] = singular.real();
+    block.singular_i[l] = singular.imag();
+    const cd wake = std::polar(1.0, -q.k * delta);
+    block.wake_r[l] = wake.real();
+    block.wake_i[l] = wake.imag();
+  }
+  static const auto families = ASTROMIC_SMITH_PICK(family_bases);
+  families(q, block);
+  return block;
+}
 
 void kernel_smooth_lanes(const CaseData& q, ModeTable& modes, const BlockBase& block, double eps,
                          long max_modes, KernelResult* out) {

@@ -51,7 +51,7 @@ PluginDescriptor make_descriptor() {
   return PluginDescriptor{
       "smith_subsonic",
       PluginKind::aero_model,
-      "1.0.0",
+      "1.1.0",
       "Linearised subsonic flat-plate cascade in plunge and pitch (Smith 1972, ARC R&M 3709)",
       {make_spec("tolerance", ParameterType::real, "1", 1e-6, 1e-12, 1e-2,
                  "target relative accuracy of the four coefficients"),

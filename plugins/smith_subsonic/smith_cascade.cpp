@@ -68,6 +68,11 @@ struct CaseData {
   // residue = sum_n tail_r[n] t^n.
   cd tail_p[2][kTailOrder + 2];
   cd tail_r[2][kTailOrder + 1];
+  // The phase's two families s = sgn 2 pi (j' + c): c (index 0: s > 0, 1: s < 0)
+  // and the weights of the reference coefficients,
+  // coef[p] = sum_{n=1}^{p} T_n weight[p][n] (docs/theory/smith-subsonic.md sec. 2).
+  double family_c[2];
+  double coef_weight[2][kTailOrder + 1][kTailOrder + 1];
 };
 
 // Taylor coefficients kept per mode and side: enough for |x| < 1/2 to 1e-16.
@@ -274,6 +279,26 @@ CaseData make_case_data(const AeroCase& c) {
   q.cut_on_lo = centre - half_width;
   q.cut_on_hi = centre + half_width;
   make_tail_series(q);
+  // 1 / s^n = (sgn / 2 pi)^n sum_l binom(n + l - 1, l) b^l / (j' + 1)^{n + l}, b = 1 - c,
+  // so weight[p][n] = (sgn / 2 pi)^n binom(p - 1, p - n) b^(p - n).
+  const double a = q.sigma0 / kTwoPi;
+  q.family_c[0] = q.j0 == 1 ? 1.0 : a;
+  q.family_c[1] = 1.0 - a;
+  for (int f = 0; f < 2; ++f) {
+    const double sgn = f == 0 ? 1.0 : -1.0, b = 1.0 - q.family_c[f];
+    for (int pp = 0; pp <= kTailOrder; ++pp) {
+      double scale = 1.0;
+      for (int n = 0; n <= kTailOrder; ++n) {
+        if (n >= 1) scale *= sgn / kTwoPi;
+        double weight = 0.0;
+        if (n >= 1 && n <= pp) {
+          weight = scale;
+          for (int l = 0; l < pp - n; ++l) weight = weight * (pp - 1 - l) / (l + 1) * b;
+        }
+        q.coef_weight[f][pp][n] = weight;
+      }
+    }
+  }
   return q;
 }
 
@@ -398,11 +423,6 @@ class ModeTable {
   }
   const CaseData& q_;
   Side nonneg_, neg_;
-};
-
-struct KernelResult {
-  cd value;
-  double tail_bound;
 };
 
 // -beta / (2 pi delta) + sum_p log_coef[p] delta^p log|delta|
@@ -740,8 +760,7 @@ void family_bases_baseline(const CaseData& q, BlockBase& block) { family_bases_b
 template <int L>
 [[gnu::always_inline]] inline void kernel_smooth_lanes_body(const CaseData& q, ModeTable& modes,
                                                             const BlockBase& block, int offset,
-                                                            double eps, long max_modes,
-                                                            KernelResult* out) {
+                                                            double eps, long max_modes, cd* out) {
   using Lanes = Vec<L>;
   const int lanes = std::min(L, block.lanes - offset);
   Lanes delta;
@@ -757,9 +776,8 @@ template <int L>
   // are the upper ones (rho = sign s), upstream the lower ones (rho = -sign s).
   // The reference terms of a family are prefactor u^j' sum_p coef[p] / (j' + 1)^p,
   // u = exp(i sgn 2 pi delta / w), and their sum is prefactor sum_p coef[p] Li_p(u) / u.
-  const double a = q.sigma0 / kTwoPi;
-  const double c_family[2] = {q.j0 == 1 ? 1.0 : a, 1.0 - a};
-  Lanes closed_r{}, closed_i{}, rem_r{}, rem_i{}, bound{};
+  const double* c_family = q.family_c;
+  Lanes closed_r{}, closed_i{}, rem_r{}, rem_i{};
   Lanes fam_ur[2] = {}, fam_ui[2] = {}, coef_r[2][kTailOrder + 1] = {},
         coef_i[2][kTailOrder + 1] = {};
   Lanes prefactor_r[2] = {}, prefactor_i[2] = {};
@@ -781,18 +799,13 @@ template <int L>
     load_lanes(shift_i, block.shift_i[f] + offset);
     // 1 / s^n = (sgn / 2 pi)^n sum_l binom(n + l - 1, l) b^l / (j' + 1)^{n + l}, b = 1 - c,
     // so coef[p] = sum_{n=1}^{p} T_n (sgn / 2 pi)^n binom(p - 1, p - n) b^(p - n).
-    const double b = 1.0 - c_family[f];
     coef_r[f][0] = t_r[0];
     coef_i[f][0] = t_i[0];
     for (int pp = 1; pp <= kTailOrder; ++pp) {
       Lanes acc_r{}, acc_i{};
-      double scale = 1.0;  // (sgn / 2 pi)^n
       for (int n = 1; n <= pp; ++n) {
-        scale *= sgn / kTwoPi;
-        double weight = scale;  // times binom(pp - 1, pp - n) b^(pp - n)
-        for (int l = 0; l < pp - n; ++l) weight = weight * (pp - 1 - l) / (l + 1) * b;
-        acc_r += weight * t_r[n];
-        acc_i += weight * t_i[n];
+        acc_r += q.coef_weight[f][pp][n] * t_r[n];
+        acc_i += q.coef_weight[f][pp][n] * t_i[n];
       }
       coef_r[f][pp] = acc_r;
       coef_i[f][pp] = acc_i;
@@ -932,10 +945,13 @@ template <int L>
         small_in_row = zero;
       }
       running = small_in_row >= 2.0 ? zero : running;
-      double any = 0.0;
-      for (int l = 0; l < L; ++l) any += running[l];
+      // Any lane still running? (a pairwise sum: shorter than a chain of L adds)
+      double running_sum[L];
+      std::memcpy(running_sum, &running, sizeof running_sum);
+      for (int width = L / 2; width >= 1; width /= 2)
+        for (int l = 0; l < width; ++l) running_sum[l] += running_sum[l + width];
       // Every running lane has summed n + 1 terms.
-      if (any == 0.0 || n + 1 >= max_modes) break;
+      if (running_sum[0] == 0.0 || n + 1 >= max_modes) break;
     }
     // Estimate of the rest: exact to leading order for u^j / j^(kTailOrder + 1),
     // last u / (1 - u + kTailOrder u / count).
@@ -947,10 +963,6 @@ template <int L>
     const Lanes tail_i = (num_i * den_r - num_r * den_i) / den2;
     rem_r += sum_r + tail_r;
     rem_i += sum_i + tail_i;
-    for (int l = 0; l < L; ++l) {
-      bound[l] += std::sqrt(last_r[l] * last_r[l] + last_i[l] * last_i[l]) +
-                  std::sqrt(tail_r[l] * tail_r[l] + tail_i[l] * tail_i[l]);
-    }
   }
   // g = +-i (closed + remainder), minus the singular part.
   const Lanes total_r = closed_r + rem_r, total_i = closed_i + rem_i;
@@ -960,7 +972,7 @@ template <int L>
   load_lanes(singular_i, block.singular_i + offset);
   const Lanes g_r = -sign * total_i - singular_r;
   const Lanes g_i = sign * total_r - singular_i;
-  for (int l = 0; l < lanes; ++l) out[offset + l] = {cd(g_r[l], g_i[l]), bound[l]};
+  for (int l = 0; l < lanes; ++l) out[offset + l] = cd(g_r[l], g_i[l]);
 }
 
 // The same code for AVX-512 (one vector register per Lanes) and for the
@@ -971,7 +983,7 @@ template <int L>
 template <int L>
 [[gnu::always_inline]] inline void kernel_smooth_block(const CaseData& q, ModeTable& modes,
                                                        const BlockBase& block, double eps,
-                                                       long max_modes, KernelResult* out) {
+                                                       long max_modes, cd* out) {
   for (int offset = 0; offset < block.lanes; offset += L)
     kernel_smooth_lanes_body<L>(q, modes, block, offset, eps, max_modes, out);
 }
@@ -979,16 +991,16 @@ template <int L>
                                                                   ModeTable& modes,
                                                                   const BlockBase& block,
                                                                   double eps, long max_modes,
-                                                                  KernelResult* out) {
+                                                                  cd* out) {
   kernel_smooth_block<8>(q, modes, block, eps, max_modes, out);
 }
 [[gnu::target("arch=x86-64-v3")]] void kernel_smooth_lanes_avx2(const CaseData& q, ModeTable& modes,
                                                                 const BlockBase& block, double eps,
-                                                                long max_modes, KernelResult* out) {
+                                                                long max_modes, cd* out) {
   kernel_smooth_block<4>(q, modes, block, eps, max_modes, out);
 }
 void kernel_smooth_lanes_baseline(const CaseData& q, ModeTable& modes, const BlockBase& block,
-                                  double eps, long max_modes, KernelResult* out) {
+                                  double eps, long max_modes, cd* out) {
   kernel_smooth_block<2>(q, modes, block, eps, max_modes, out);
 }
 
@@ -1035,14 +1047,13 @@ BlockBase make_block_base(const CaseData& q, const double* deltas, int lanes) {
 }
 
 void kernel_smooth_lanes(const CaseData& q, ModeTable& modes, const BlockBase& block, double eps,
-                         long max_modes, KernelResult* out) {
+                         long max_modes, cd* out) {
   static const auto implementation = ASTROMIC_SMITH_PICK(kernel_smooth_lanes);
   implementation(q, modes, block, eps, max_modes, out);
 }
 
-KernelResult kernel_smooth(const CaseData& q, ModeTable& modes, double delta, double eps,
-                           long max_modes) {
-  KernelResult out;
+cd kernel_smooth(const CaseData& q, ModeTable& modes, double delta, double eps, long max_modes) {
+  cd out;
   kernel_smooth_lanes(q, modes, make_block_base(q, &delta, 1), eps, max_modes, &out);
   return out;
 }
@@ -1232,6 +1243,13 @@ template <int L>
 bool solve_augmented_baseline(double* re, double* im, int n, int rhs, int row_length) {
   return solve_augmented_body<2>(re, im, n, rhs, row_length);
 }
+// The collocation systems' right-hand sides (plunge, pitch) and the row
+// length of [A | B] padded to whole Lanes.
+constexpr int kAugmentedRhs = 2;
+std::size_t augmented_row_length(int n) {
+  return static_cast<std::size_t>((n + kAugmentedRhs + kLanes - 1) / kLanes * kLanes);
+}
+
 bool solve_augmented(double* re, double* im, int n, int rhs, int row_length) {
   static const auto implementation = ASTROMIC_SMITH_PICK(solve_augmented);
   return implementation(re, im, n, rhs, row_length);
@@ -1313,7 +1331,6 @@ class KernelInterpolant {
     // kernel values already computed (every second point). The first m is
     // the predicted degree, with m + 1 a whole number of kernel blocks.
     std::vector<cd> values;
-    tail_bound_ = 0.0;
     const int first =
         std::max(2 * kLanes, kLanes * ((predicted_degree(q, lo, eps) + kLanes) / kLanes)) - 1;
     for (int m = first;; m *= 2) {
@@ -1335,11 +1352,10 @@ class KernelInterpolant {
         if (visited == blocks.size()) blocks.push_back(make_block_base(q, &deltas[b], lanes));
         if (!blocks[visited].holds(&deltas[b], lanes))
           blocks[visited] = make_block_base(q, &deltas[b], lanes);
-        KernelResult kr[kLanes];
+        cd kr[kLanes];
         kernel_smooth_lanes(q, modes, blocks[visited++], eps, max_modes, kr);
         for (int l = 0; l < lanes; ++l) {
-          next[fresh[b + l]] = kr[l].value;
-          tail_bound_ = std::max(tail_bound_, kr[l].tail_bound);
+          next[fresh[b + l]] = kr[l];
         }
       }
       values = std::move(next);
@@ -1355,7 +1371,6 @@ class KernelInterpolant {
       double last = 0.0;
       for (int r = 0; r < 4; ++r)
         last = std::max(last, abs_finite(top[r]) * (r == 0 ? 1.0 : 2.0) / static_cast<double>(m));
-      interp_error_ = 4.0 * last;
       if (last < eps || m >= 1024) break;
     }
     // The whole series, for the Clenshaw sums.
@@ -1368,7 +1383,6 @@ class KernelInterpolant {
                         coef_r_.data(), coef_i_.data(), size);
     }
   }
-  double error() const { return interp_error_ + tail_bound_; }
   /// The interpolant at `count` points |delta| = to_delta(u) given by their u.
   void evaluate_many(const double* u, double* out_r, double* out_i, std::size_t count) const {
     chebyshev_sum(coef_r_.data(), coef_i_.data(), degree_, u, out_r, out_i, count);
@@ -1404,7 +1418,6 @@ class KernelInterpolant {
   double sign_, lo_;
   std::vector<double> coef_r_, coef_i_;  // Chebyshev series
   int degree_ = 0;
-  double interp_error_ = 0.0, tail_bound_ = 0.0;
 };
 
 double chebyshev_t(int n, double x) { return std::cos(n * std::acos(std::clamp(x, -1.0, 1.0))); }
@@ -1508,10 +1521,12 @@ SmithCascade::SmithCascade(SmithOptions options) : options_(options) {
     closest_node_difference_.push_back(closest);
     if (g.n <= 32) covered_by_small_grids_ = std::min(covered_by_small_grids_, closest);
     GridSides sides;
+    const std::size_t row_length = augmented_row_length(g.n);
     for (int ij = 0; ij < g.n * g.n; ++ij) {
       const double delta = g.x[ij / g.n] - g.t[ij % g.n];
       const int sd = delta > 0.0 ? 0 : 1;
-      sides.entries[sd].push_back(static_cast<std::size_t>(ij));
+      sides.entries[sd].push_back(static_cast<std::size_t>(ij / g.n) * row_length +
+                                  static_cast<std::size_t>(ij % g.n));
       sides.abs_delta[sd].push_back(std::abs(delta));
       sides.weight[sd].push_back(g.w[static_cast<std::size_t>(ij % g.n)]);
     }
@@ -1535,8 +1550,8 @@ SmithCascade::TailExpansion SmithCascade::tail_expansion(const AeroCase& c, int 
 std::complex<double> SmithCascade::kernel(const AeroCase& c, double delta, double eps) {
   const CaseData q = make_case_data(c);
   ModeTable modes(q);
-  const KernelResult kr = kernel_smooth(q, modes, delta, eps, 10000000);
-  return kr.value + singular_kernel(q, delta);
+  const cd kr = kernel_smooth(q, modes, delta, eps, 10000000);
+  return kr + singular_kernel(q, delta);
 }
 
 std::string SmithCascade::check(const AeroCase& c) {
@@ -1650,35 +1665,11 @@ SmithCascade::Solution SmithCascade::solve(const AeroCase& c, const Grid& grid,
   const CaseData& q = kernels.q;
   const int n = grid.n;
   Solution sol;
-  const std::size_t nn = static_cast<std::size_t>(n * n);
-  // G_smooth at all x_i - t_j, side by side of delta = 0.
-  std::vector<double> re(nn), im(nn);
-  const std::size_t grid_index = static_cast<std::size_t>(&grid - grids_.data());
-  const GridSides& sides = grid_sides_[grid_index];
-  const KernelInterpolant* kernel_of[2] = {&kernels.downstream, &kernels.upstream};
-  for (int sd = 0; sd < 2; ++sd) {
-    const std::vector<std::size_t>& entries = sides.entries[sd];
-    const std::vector<double>& abs_delta = sides.abs_delta[sd];
-    const std::size_t count = entries.size();
-    std::vector<double> u(count), value_r(count), value_i(count);
-    for (std::size_t e = 0; e < count; ++e) u[e] = kernel_of[sd]->to_u(abs_delta[e]);
-    kernel_of[sd]->evaluate_many(u.data(), value_r.data(), value_i.data(), count);
-    const std::vector<double>& weight = sides.weight[sd];
-    for (std::size_t e = 0; e < count; ++e) {
-      const std::size_t ij = entries[e];
-      re[ij] = weight[e] * value_r[e];
-      im[ij] = weight[e] * value_i[e];
-    }
-  }
-  // Cauchy and log singular parts, integrated exactly; then [A | B] with
-  // the plunge and pitch upwash as B.
-  const SingularPart& singular = singular_part(q, grid);
-  constexpr int kRhs = 2;
-  const int width = (n + kRhs + kLanes - 1) / kLanes;
-  const std::size_t row_length = static_cast<std::size_t>(width * kLanes);
+  // [A | B] with the plunge and pitch upwash as B, rows padded to whole
+  // Lanes. Storage aligned to 64 bytes by hand (this function is compiled
+  // for the baseline instruction set, where alignof(Lanes) is less).
+  const std::size_t row_length = augmented_row_length(n);
   const std::size_t doubles = static_cast<std::size_t>(n) * row_length;
-  // Storage for whole Lanes: aligned to 64 bytes by hand (this function is
-  // compiled for the baseline instruction set, where alignof(Lanes) is less).
   thread_local std::vector<double> storage;
   storage.assign(2 * doubles + kLanes, 0.0);
   void* start = storage.data();
@@ -1686,20 +1677,44 @@ SmithCascade::Solution SmithCascade::solve(const AeroCase& c, const Grid& grid,
   double* const flat_r =
       static_cast<double*>(std::align(64, 2 * doubles * sizeof(double), start, space));
   double* const flat_i = flat_r + doubles;
+  // A: the Cauchy and log singular parts, integrated exactly, plus w_j
+  // G_smooth(x_i - t_j) side by side of delta = 0.
+  const SingularPart& singular = singular_part(q, grid);
+  for (int i = 0; i < n; ++i) {
+    std::memcpy(flat_r + static_cast<std::size_t>(i) * row_length,
+                singular.re.data() + static_cast<std::size_t>(i * n), n * sizeof(double));
+    std::memcpy(flat_i + static_cast<std::size_t>(i) * row_length,
+                singular.im.data() + static_cast<std::size_t>(i * n), n * sizeof(double));
+  }
+  const std::size_t grid_index = static_cast<std::size_t>(&grid - grids_.data());
+  const GridSides& sides = grid_sides_[grid_index];
+  const KernelInterpolant* kernel_of[2] = {&kernels.downstream, &kernels.upstream};
+  thread_local std::vector<double> u, value_r, value_i;
+  for (int sd = 0; sd < 2; ++sd) {
+    const std::vector<std::size_t>& entries = sides.entries[sd];
+    const std::vector<double>& abs_delta = sides.abs_delta[sd];
+    const std::vector<double>& weight = sides.weight[sd];
+    const std::size_t count = entries.size();
+    u.resize(count);
+    value_r.resize(count);
+    value_i.resize(count);
+    for (std::size_t e = 0; e < count; ++e) u[e] = kernel_of[sd]->to_u(abs_delta[e]);
+    kernel_of[sd]->evaluate_many(u.data(), value_r.data(), value_i.data(), count);
+    for (std::size_t e = 0; e < count; ++e) {
+      const std::size_t at = entries[e];
+      flat_r[at] += weight[e] * value_r[e];
+      flat_i[at] += weight[e] * value_i[e];
+    }
+  }
   for (int i = 0; i < n; ++i) {
     double* row_r = flat_r + static_cast<std::size_t>(i) * row_length;
     double* row_i = flat_i + static_cast<std::size_t>(i) * row_length;
-    for (int j = 0; j < n; ++j) {
-      const std::size_t ij = static_cast<std::size_t>(i * n + j);
-      row_r[j] = re[ij] + singular.re[ij];
-      row_i[j] = im[ij] + singular.im[ij];
-    }
     row_r[n] = 0.0;  // plunge h/b = 1 (down): v = -i k
     row_i[n] = -q.k;
     row_r[n + 1] = -1.0;  // pitch alpha = 1 (LE up): v = -1 - i k (x - a)
     row_i[n + 1] = -q.k * (grid.x[i] - c.pivot);
   }
-  if (!solve_augmented(flat_r, flat_i, n, kRhs, static_cast<int>(row_length)))
+  if (!solve_augmented(flat_r, flat_i, n, kAugmentedRhs, static_cast<int>(row_length)))
     throw ConvergenceError("smith_subsonic: singular collocation system");
   const auto g = [&](int j, int col) {
     const std::size_t at =

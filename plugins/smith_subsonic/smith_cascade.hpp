@@ -93,7 +93,7 @@ class SmithCascade {
   struct Kernels;
   /// A grid's node differences x_i - t_j by side: downstream (> 0), upstream.
   struct GridSides {
-    std::vector<std::size_t> entries[2];  ///< ij = i n + j
+    std::vector<std::size_t> entries[2];  ///< (i, j) as its place in the padded [A | B] rows
     std::vector<double> abs_delta[2];     ///< |x_i - t_j|
     std::vector<double> weight[2];        ///< Gauss weight w_j
   };

@@ -489,6 +489,18 @@ template <typename V>
   std::memcpy(&v, values, sizeof v);
 }
 
+// The number k of halvings that bring |x| = sqrt(x2) below 1/2; x2 becomes
+// |x / 2^k|^2 and scale 2^-k.
+inline int halve_below_a_half(double& x2, double& scale) {
+  int k = 0;
+  while (x2 >= 0.25) {
+    x2 *= 0.25;
+    scale *= 0.5;
+    ++k;
+  }
+  return k;
+}
+
 // exp(x) for every lane by a Taylor series of x / 2^k squared k times; the
 // degree and k are chosen for the largest |x| of the lanes, so that the
 // truncation is below 1e-16 relative.
@@ -510,14 +522,8 @@ template <typename V>
                                           1.0 / 479001600.0,
                                           1.0 / 6227020800.0,
                                           1.0 / 87178291200.0};
-  double x2 = bound;
-  int squarings = 0;
-  double scale = 1.0;
-  while (x2 >= 0.25) {
-    x2 *= 0.25;
-    scale *= 0.5;
-    ++squarings;
-  }
+  double x2 = bound, scale = 1.0;
+  const int squarings = halve_below_a_half(x2, scale);
   const int degree = taylor_degree(x2);
   const V sr = xr * scale, si = xi * scale;
   er = V{} + kInvFact[degree];
@@ -540,14 +546,8 @@ template <typename V>
 template <typename V>
 [[gnu::always_inline]] inline void expm1_lanes(const V& xr, const V& xi, double bound, V& er,
                                                V& ei) {
-  double x2 = bound;
-  int doublings = 0;
-  double scale = 1.0;
-  while (x2 >= 0.25) {
-    x2 *= 0.25;
-    scale *= 0.5;
-    ++doublings;
-  }
+  double x2 = bound, scale = 1.0;
+  const int doublings = halve_below_a_half(x2, scale);
   const int degree = taylor_degree(x2) + 1;
   const V sr = xr * scale, si = xi * scale;
   // x (1 + x/2 (1 + x/3 (... (1 + x/degree))))

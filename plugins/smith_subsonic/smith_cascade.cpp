@@ -437,10 +437,13 @@ cd singular_kernel(const CaseData& q, double delta) {
   return singular;
 }
 
-// Samples of the kernel are evaluated kLanes at a time: the modes, their
-// poles and residues are shared, and each lane is one delta. The lanes are
-// GCC vector types; the function is cloned for AVX-512 and AVX2 and picked
-// at load time (the default clone runs the same code on SSE2).
+// Samples of the kernel are evaluated kLanes at a time (a block): the modes,
+// their poles and residues are shared, and each lane is one delta. The lanes
+// are GCC vector types of L doubles; each vectorised function below is
+// compiled for AVX-512 (L = 8), AVX2 (4) and the baseline (2), and the
+// processor's best is picked once at run time (simd_level). GCC 12's
+// target_clones would lower the lane comparisons to scalar code in every
+// clone, so the versions are written out.
 constexpr int kLanes = 8;
 template <int L>
 struct VectorOf;
@@ -975,9 +978,6 @@ template <int L>
   for (int l = 0; l < lanes; ++l) out[offset + l] = cd(g_r[l], g_i[l]);
 }
 
-// The same code for AVX-512 (one vector register per Lanes) and for the
-// baseline instruction set, chosen once at run time. (GCC's target_clones
-// would lower the lane comparisons to scalar code in every clone.)
 // One function per instruction set; each covers the block in chunks of its
 // vector length.
 template <int L>

@@ -1178,15 +1178,12 @@ template <int L>
   Lanes* const re = reinterpret_cast<Lanes*>(flat_r);
   Lanes* const im = reinterpret_cast<Lanes*>(flat_i);
   const int width = row_length / L;
-  const auto element = [&](Lanes* rows, int, int i, int j) -> double& {
-    return (rows == re ? flat_r : flat_i)[i * row_length + j];
-  };
+  const auto at = [row_length](int i, int j) { return i * row_length + j; };
   for (int k = 0; k < n; ++k) {
     int pivot = k;
     double best = -1.0;
     for (int i = k; i < n; ++i) {
-      const double r = element(re, width, i, k), m = element(im, width, i, k);
-      const double size = r * r + m * m;
+      const double size = flat_r[at(i, k)] * flat_r[at(i, k)] + flat_i[at(i, k)] * flat_i[at(i, k)];
       if (size > best) {
         best = size;
         pivot = i;
@@ -1199,14 +1196,13 @@ template <int L>
         std::swap(im[k * width + v], im[pivot * width + v]);
       }
     }
-    const double inv_r = element(re, width, k, k) / best;
-    const double inv_i = -element(im, width, k, k) / best;
+    const double inv_r = flat_r[at(k, k)] / best, inv_i = -flat_i[at(k, k)] / best;
     const Lanes* row_r = re + k * width;
     const Lanes* row_i = im + k * width;
     for (int i = k + 1; i < n; ++i) {
       Lanes* target_r = re + i * width;
       Lanes* target_i = im + i * width;
-      const double a_r = element(re, width, i, k), a_i = element(im, width, i, k);
+      const double a_r = flat_r[at(i, k)], a_i = flat_i[at(i, k)];
       const double l_r = a_r * inv_r - a_i * inv_i;
       const double l_i = a_r * inv_i + a_i * inv_r;
       for (int v = k / L; v < width; ++v) {
@@ -1215,19 +1211,36 @@ template <int L>
       }
     }
   }
+  // Back substitution, one right-hand side at a time: y holds the unknowns
+  // found so far and zeros elsewhere, so that each row's sum runs over whole
+  // vectors (the entries below the diagonal are finite and meet zeros).
+  constexpr int kMaxRow = 256;  // doubles per row: n up to 250 (max_points is at most 128)
+  if (row_length > kMaxRow) return false;
   for (int c = n; c < n + rhs; ++c) {
+    alignas(64) double y_store_r[kMaxRow] = {}, y_store_i[kMaxRow] = {};
+    Lanes* const y_r = reinterpret_cast<Lanes*>(y_store_r);
+    Lanes* const y_i = reinterpret_cast<Lanes*>(y_store_i);
     for (int i = n - 1; i >= 0; --i) {
-      double x_r = element(re, width, i, c), x_i = element(im, width, i, c);
-      for (int j = i + 1; j < n; ++j) {
-        const double a_r = element(re, width, i, j), a_i = element(im, width, i, j);
-        const double y_r = element(re, width, j, c), y_i = element(im, width, j, c);
-        x_r -= a_r * y_r - a_i * y_i;
-        x_i -= a_r * y_i + a_i * y_r;
+      Lanes sum_r{}, sum_i{};
+      const Lanes* a_r = re + i * width;
+      const Lanes* a_i = im + i * width;
+      for (int v = i / L; v < width; ++v) {
+        sum_r += a_r[v] * y_r[v] - a_i[v] * y_i[v];
+        sum_i += a_r[v] * y_i[v] + a_i[v] * y_r[v];
       }
-      const double d_r = element(re, width, i, i), d_i = element(im, width, i, i);
+      double x_r = flat_r[at(i, c)], x_i = flat_i[at(i, c)];
+      for (int l = 0; l < L; ++l) {
+        x_r -= sum_r[l];
+        x_i -= sum_i[l];
+      }
+      const double d_r = flat_r[at(i, i)], d_i = flat_i[at(i, i)];
       const double d2 = d_r * d_r + d_i * d_i;
-      element(re, width, i, c) = (x_r * d_r + x_i * d_i) / d2;
-      element(im, width, i, c) = (x_i * d_r - x_r * d_i) / d2;
+      const double value_r = (x_r * d_r + x_i * d_i) / d2;
+      const double value_i = (x_i * d_r - x_r * d_i) / d2;
+      y_store_r[i] = value_r;
+      y_store_i[i] = value_i;
+      flat_r[at(i, c)] = value_r;
+      flat_i[at(i, c)] = value_i;
     }
   }
   return true;

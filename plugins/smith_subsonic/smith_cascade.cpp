@@ -213,25 +213,9 @@ constexpr double kZeta[6] = {0.0,
                              1.0369277551433699263};
 constexpr double kHarmonic[5] = {0.0, 1.0, 1.5, 11.0 / 6.0, 25.0 / 12.0};
 
-CaseData make_case_data(const AeroCase& c) {
-  CaseData q{};
-  q.mach = c.mach;
-  q.beta = std::sqrt(1.0 - c.mach * c.mach);
-  q.k = c.reduced_frequency;
-  q.d = 2.0 * c.gap_chord;
-  q.e = q.d * std::sin(c.stagger_rad);
-  q.h = q.d * std::cos(c.stagger_rad);
-  q.sigma0 = std::fmod(c.ibpa_rad, kTwoPi);
-  if (q.sigma0 < 0.0) q.sigma0 += kTwoPi;
-  if (q.sigma0 >= kTwoPi) q.sigma0 = 0.0;
-  q.j0 = q.sigma0 == 0.0 ? 1 : 0;
-  q.z = cd(q.e, q.beta * q.h);
-  q.zbar = std::conj(q.z);
-  q.area = std::norm(q.z);
-  q.inv_z = q.zbar / q.area;
-  q.inv_zbar = q.z / q.area;
-  q.kappa = q.h * q.h * q.mach * q.mach * q.k;
-  q.shift = q.h * q.mach * q.mach * q.k / q.beta;
+// The coefficients of sum_p log_coef[p] delta^p log|delta| in G and their
+// number (they depend on M and k only).
+void make_log_terms(CaseData& q) {
   const double b2 = q.beta * q.beta;
   // Large-|alpha| series of the isolated kernel transform (i/2) gamma / (k + alpha)
   //   = (i/2) beta sign(alpha) sum_n c_n alpha^{-n},
@@ -262,11 +246,47 @@ CaseData make_case_data(const AeroCase& c) {
       q.log_coef[n - 1] = -q.beta * c_n * i_power / (kTwoPi * fact);
       // Keep terms while their size on |delta| <= 2 is moderate: beyond, the
       // alternating series loses digits to cancellation (high k / beta^2).
-      if (std::abs(q.log_coef[n - 1]) * std::ldexp(1.0, n - 1) > 1e5) {
+      if (abs_finite(q.log_coef[n - 1]) * std::ldexp(1.0, n - 1) > 1e5) {
         q.log_coef[n - 1] = 0.0;
         break;
       }
       q.log_terms = n;
+    }
+  }
+}
+
+CaseData make_case_data(const AeroCase& c) {
+  CaseData q{};
+  q.mach = c.mach;
+  q.beta = std::sqrt(1.0 - c.mach * c.mach);
+  q.k = c.reduced_frequency;
+  q.d = 2.0 * c.gap_chord;
+  q.e = q.d * std::sin(c.stagger_rad);
+  q.h = q.d * std::cos(c.stagger_rad);
+  q.sigma0 = std::fmod(c.ibpa_rad, kTwoPi);
+  if (q.sigma0 < 0.0) q.sigma0 += kTwoPi;
+  if (q.sigma0 >= kTwoPi) q.sigma0 = 0.0;
+  q.j0 = q.sigma0 == 0.0 ? 1 : 0;
+  q.z = cd(q.e, q.beta * q.h);
+  q.zbar = std::conj(q.z);
+  q.area = std::norm(q.z);
+  q.inv_z = q.zbar / q.area;
+  q.inv_zbar = q.z / q.area;
+  q.kappa = q.h * q.h * q.mach * q.mach * q.k;
+  q.shift = q.h * q.mach * q.mach * q.k / q.beta;
+  const double b2 = q.beta * q.beta;
+  // The log terms depend on M and k only: kept per thread for the phases of
+  // a strip.
+  {
+    thread_local CaseData last{};
+    thread_local bool filled = false;
+    if (!filled || last.mach != q.mach || last.k != q.k) {
+      make_log_terms(q);
+      last = q;
+      filled = true;
+    } else {
+      std::copy(std::begin(last.log_coef), std::end(last.log_coef), std::begin(q.log_coef));
+      q.log_terms = last.log_terms;
     }
   }
   const double kh = q.k * q.h;
@@ -293,7 +313,7 @@ CaseData make_case_data(const AeroCase& c) {
         double weight = 0.0;
         if (n >= 1 && n <= pp) {
           weight = scale;
-          for (int l = 0; l < pp - n; ++l) weight = weight * (pp - 1 - l) / (l + 1) * b;
+          for (int l = 0; l < pp - n; ++l) weight *= (pp - 1 - l) * kInverse[l + 1] * b;
         }
         q.coef_weight[f][pp][n] = weight;
       }

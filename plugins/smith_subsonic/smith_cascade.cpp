@@ -1553,15 +1553,28 @@ SmithCascade::SmithCascade(SmithOptions options) : options_(options) {
     }
     closest_node_difference_.push_back(closest);
     if (g.n <= 32) covered_by_small_grids_ = std::min(covered_by_small_grids_, closest);
+    // The collocation points are the pressure nodes mirrored, x_i = -t_{n-1-i}
+    // (0-based), so x_i - t_j = x_{n-1-j} - t_{n-1-i}: each difference but
+    // those on the anti-diagonal serves two entries, and the kernel is
+    // evaluated once for both.
     GridSides sides;
     const std::size_t row_length = augmented_row_length(g.n);
-    for (int ij = 0; ij < g.n * g.n; ++ij) {
-      const double delta = g.x[ij / g.n] - g.t[ij % g.n];
-      const int sd = delta > 0.0 ? 0 : 1;
-      sides.entries[sd].push_back(static_cast<std::size_t>(ij / g.n) * row_length +
-                                  static_cast<std::size_t>(ij % g.n));
-      sides.abs_delta[sd].push_back(std::abs(delta));
-      sides.weight[sd].push_back(g.w[static_cast<std::size_t>(ij % g.n)]);
+    const auto place = [row_length](int i, int j) {
+      return static_cast<std::size_t>(i) * row_length + static_cast<std::size_t>(j);
+    };
+    for (int i = 0; i < g.n; ++i) {
+      for (int j = 0; j < g.n; ++j) {
+        const int i_mirror = g.n - 1 - j, j_mirror = g.n - 1 - i;
+        if (i * g.n + j > i_mirror * g.n + j_mirror) continue;  // the mirror has it
+        const double delta = g.x[static_cast<std::size_t>(i)] - g.t[static_cast<std::size_t>(j)];
+        const int sd = delta > 0.0 ? 0 : 1;
+        const bool twin = i != i_mirror;
+        sides.entries[sd].push_back(place(i, j));
+        sides.abs_delta[sd].push_back(std::abs(delta));
+        sides.weight[sd].push_back(g.w[static_cast<std::size_t>(j)]);
+        sides.mirror[sd].push_back(twin ? place(i_mirror, j_mirror) : place(i, j));
+        sides.mirror_weight[sd].push_back(twin ? g.w[static_cast<std::size_t>(j_mirror)] : 0.0);
+      }
     }
     grid_sides_.push_back(std::move(sides));
   }
@@ -1733,10 +1746,14 @@ SmithCascade::Solution SmithCascade::solve(const AeroCase& c, const Grid& grid,
     value_i.resize(count);
     for (std::size_t e = 0; e < count; ++e) u[e] = kernel_of[sd]->to_u(abs_delta[e]);
     kernel_of[sd]->evaluate_many(u.data(), value_r.data(), value_i.data(), count);
+    const std::vector<std::size_t>& mirror = sides.mirror[sd];
+    const std::vector<double>& mirror_weight = sides.mirror_weight[sd];
     for (std::size_t e = 0; e < count; ++e) {
-      const std::size_t at = entries[e];
+      const std::size_t at = entries[e], twin = mirror[e];
       flat_r[at] += weight[e] * value_r[e];
       flat_i[at] += weight[e] * value_i[e];
+      flat_r[twin] += mirror_weight[e] * value_r[e];
+      flat_i[twin] += mirror_weight[e] * value_i[e];
     }
   }
   for (int i = 0; i < n; ++i) {

@@ -91,11 +91,14 @@ class SmithCascade {
  private:
   struct Solution;
   struct Kernels;
-  /// A grid's node differences x_i - t_j by side: downstream (> 0), upstream.
+  /// A grid's distinct node differences x_i - t_j by side: downstream (> 0),
+  /// upstream. Each serves entry (i, j) and its mirror (n-1-j, n-1-i).
   struct GridSides {
-    std::vector<std::size_t> entries[2];  ///< (i, j) as its place in the padded [A | B] rows
-    std::vector<double> abs_delta[2];     ///< |x_i - t_j|
-    std::vector<double> weight[2];        ///< Gauss weight w_j
+    std::vector<std::size_t> entries[2];   ///< (i, j) as its place in the padded [A | B] rows
+    std::vector<double> abs_delta[2];      ///< |x_i - t_j|
+    std::vector<double> weight[2];         ///< Gauss weight w_j
+    std::vector<std::size_t> mirror[2];    ///< the mirror's place (itself on the anti-diagonal)
+    std::vector<double> mirror_weight[2];  ///< its weight w_{n-1-i} (0 on the anti-diagonal)
   };
   Solution solve(const AeroCase& c, const Grid& grid, const Kernels& kernels) const;
   AeroCoefficients evaluate_unflagged(const AeroCase& c, std::vector<std::complex<double>>* g_h,

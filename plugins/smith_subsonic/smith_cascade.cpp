@@ -1420,14 +1420,6 @@ class KernelInterpolant {
   void evaluate_many(const double* u, double* out_r, double* out_i, std::size_t count) const {
     chebyshev_sum(coef_r_.data(), coef_i_.data(), degree_, u, out_r, out_i, count);
   }
-  cd operator()(double delta) const {
-    const double u = to_u(sign_ * delta);
-    double re = 0.0, im = 0.0;
-    evaluate_many(&u, &re, &im, 1);
-    return {re, im};
-  }
-  int degree() const { return degree_; }
-  double lo() const { return lo_; }
   double to_u(double abs_delta) const { return 2.0 * (abs_delta - lo_) / (2.0 - lo_) - 1.0; }
 
  private:

@@ -79,6 +79,12 @@ endif()
 
 add_subdirectory(framework)
 
+option(ASTROMIC_BUILD_PYTHON "Build the Python module (needs pybind11-dev, python3-dev, python3-numpy)" ON)
+set(ASTROMIC_PYTHON_MODULE_BUILT OFF)
+if(ASTROMIC_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
 if(ASTROMIC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -19,7 +19,8 @@ add_library(astromic_framework STATIC
   analyses/campbell.cpp
   analyses/stability.cpp
   analyses/flutter_boundary.cpp
-  analyses/section_comparison.cpp)
+  analyses/section_comparison.cpp
+  analyses/run_study.cpp)
 target_include_directories(astromic_framework PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(astromic_framework PUBLIC BOOST_DLL_USE_STD_FS)

@@ -4,13 +4,11 @@
 
 #include <astromic/version.hpp>
 #include <boost/program_options.hpp>
-#include <chrono>
-#include <ctime>
 #include <iostream>
 
 #include "analyses/analysis.hpp"
+#include "analyses/run_study.hpp"
 #include "build_info.hpp"
-#include "results/sha256.hpp"
 
 namespace astromic::cli {
 
@@ -44,21 +42,6 @@ commands:
 exit codes: 0 success, 1 the analysis failed (e.g. no convergence),
             2 usage or config error
 )";
-
-std::string iso_time_utc(std::chrono::system_clock::time_point t) {
-  const std::time_t seconds = std::chrono::system_clock::to_time_t(t);
-  std::tm tm{};
-  gmtime_r(&seconds, &tm);
-  char buffer[32];
-  std::strftime(buffer, sizeof(buffer), "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buffer;
-}
-
-std::string host_name() {
-  char buffer[256] = {0};
-  if (gethostname(buffer, sizeof(buffer) - 1) != 0) return "unknown";
-  return buffer;
-}
 
 void print_config_error(const config::ConfigError& error) {
   for (const auto& issue : error.issues()) std::cerr << "error: " << format_issue(issue) << "\n";
@@ -120,17 +103,6 @@ model::StudyOptions study_options(const ConfigOptions& o) {
   return options;
 }
 
-results::Json plugin_json(const plugins::PluginRecord& r) {
-  results::Json j = results::Json::object();
-  j.set("name", r.descriptor.name);
-  j.set("kind", to_string(r.descriptor.kind));
-  j.set("version", r.descriptor.version);
-  j.set("description", r.descriptor.description);
-  j.set("file", r.file);
-  j.set("sha256", r.sha256);
-  return j;
-}
-
 }  // namespace
 
 int command_check(const std::vector<std::string>& args) {
@@ -154,7 +126,6 @@ int command_check(const std::vector<std::string>& args) {
 int command_run(const std::vector<std::string>& args, const std::string& command_line) {
   ConfigOptions o;
   if (!parse_config_command(args, o, true, "run")) return kExitUsage;
-  const auto start = std::chrono::system_clock::now();
   std::optional<model::Study> study;
   try {
     study.emplace(model::load_study(o.config, study_options(o), analyses::analysis_definitions()));
@@ -162,25 +133,17 @@ int command_run(const std::vector<std::string>& args, const std::string& command
     print_config_error(e);
     return kExitUsage;
   }
-  const fs::path out_dir =
-      o.output.empty() ? fs::path("results") / study->name : fs::path(o.output);
-  std::optional<results::ResultsWriter> writer;
+  analyses::RunRequest request;
+  request.output_dir = o.output.empty() ? fs::path("results") / study->name : fs::path(o.output);
+  request.force = o.force;
+  request.progress = o.progress || isatty(STDERR_FILENO);
+  request.command_line = command_line;
+  request.config_file = o.config;
   try {
-    writer.emplace(out_dir, o.force);
+    analyses::run_study(*study, request);
   } catch (const results::ResultsExistError& e) {
     std::cerr << "astromic run: " << e.what() << "\n";
     return kExitUsage;
-  }
-  const analyses::Progress progress(o.progress || isatty(STDERR_FILENO));
-  const analyses::AnalysisEntry* analysis = analyses::find_analysis(study->analysis);
-  results::Json results = results::Json::object();
-  results.set("name", study->name);
-  results.set("analysis", study->analysis);
-  try {
-    writer->write_text("config.resolved.toml", study->resolved_toml());
-    analyses::AnalysisRun run{*study, *writer, results, progress};
-    progress.report("running " + study->analysis + " for " + study->name);
-    analysis->run(run);
   } catch (const config::ConfigError& e) {
     print_config_error(e);
     return kExitUsage;
@@ -194,36 +157,7 @@ int command_run(const std::vector<std::string>& args, const std::string& command
     std::cerr << "astromic run: analysis failed: " << e.what() << "\nno results were written\n";
     return kExitAnalysisFailed;
   }
-  writer->write_text("results.json", results.dump() + "\n");
-
-  results::Json manifest = results::Json::object();
-  manifest.set("astromic_version", ASTROMIC_VERSION);
-  manifest.set("git_commit", ASTROMIC_GIT_COMMIT);
-  manifest.set("sdk_abi_version", ASTROMIC_SDK_ABI_VERSION);
-  manifest.set("command_line", command_line);
-  results::Json configs = results::Json::array();
-  for (const auto& file : study->doc.files_read()) {
-    results::Json c = results::Json::object();
-    c.set("file", fs::weakly_canonical(file).string());
-    c.set("sha256", results::sha256_file(file));
-    configs.push(std::move(c));
-  }
-  manifest.set("config_files", std::move(configs));
-  manifest.set("config_sha256", results::sha256_file(o.config));
-  results::Json plugin_list = results::Json::array();
-  for (const auto& use : study->uses) {
-    results::Json p = plugin_json(*use.record);
-    p.set("section", use.section);
-    plugin_list.push(std::move(p));
-  }
-  manifest.set("plugins", std::move(plugin_list));
-  manifest.set("threads", study->threads);
-  manifest.set("start_time_utc", iso_time_utc(start));
-  manifest.set("end_time_utc", iso_time_utc(std::chrono::system_clock::now()));
-  manifest.set("host", host_name());
-  writer->write_text("manifest.json", manifest.dump() + "\n");
-  writer->commit();
-  std::cout << "results written to " << out_dir.string() << "\n";
+  std::cout << "results written to " << request.output_dir.string() << "\n";
   return kExitOk;
 }
 
@@ -258,7 +192,7 @@ int command_plugins(const std::vector<std::string>& args) {
   if (json) {
     results::Json out = results::Json::object();
     results::Json list = results::Json::array();
-    for (const auto* r : registry.list(kind)) list.push(plugin_json(*r));
+    for (const auto* r : registry.list(kind)) list.push(analyses::plugin_json(*r));
     out.set("plugins", std::move(list));
     results::Json dirs = results::Json::array();
     for (const auto& d : registry.searched_directories()) dirs.push(d);

@@ -1,0 +1,32 @@
+// One analysis run from a loaded Study to a committed results folder: the
+// path shared by the `astromic run` command and the Python API, so both
+// write the same files (config.resolved.toml, the analysis' tables and
+// plots, results.json, manifest.json).
+#pragma once
+
+#include <chrono>
+#include <filesystem>
+#include <string>
+
+#include "analyses/analysis.hpp"
+
+namespace astromic::analyses {
+
+struct RunRequest {
+  std::filesystem::path output_dir;
+  bool force = false;                 ///< replace an existing results folder
+  bool progress = false;              ///< progress lines on stderr
+  std::string command_line;           ///< recorded in manifest.json
+  std::filesystem::path config_file;  ///< empty for a config given as text
+};
+
+/// How a plugin is described in manifest.json and `astromic plugins --json`.
+results::Json plugin_json(const plugins::PluginRecord& record);
+
+/// Runs the study's analysis and commits the results folder. Throws
+/// results::ResultsExistError before any work when the folder may not be
+/// written; ConfigError, ParameterError, ConvergenceError or DomainError from
+/// the analysis (then nothing is left behind).
+void run_study(model::Study& study, const RunRequest& request);
+
+}  // namespace astromic::analyses

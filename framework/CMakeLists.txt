@@ -4,6 +4,7 @@ configure_file(build_info.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/build_inf
 add_library(astromic_framework STATIC
   config/config_error.cpp
   config/config_document.cpp
+  config/input_file.cpp
   plugins/plugin_registry.cpp
   model/strip_flow.cpp
   model/aero_matrices.cpp

@@ -2,9 +2,11 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <astromic/version.hpp>
 #include <boost/program_options.hpp>
 #include <chrono>
+#include <cstdlib>
 #include <ctime>
 #include <iostream>
 
@@ -72,8 +74,21 @@ struct ConfigOptions {
   std::string output;
   bool force = false;
   bool progress = false;
-  int threads = 0;
+  int threads = 0;  ///< 0: not given
 };
+
+// --threads: more threads than this only costs memory (each holds its own
+// aero work space) and start-up time; 0 and negative counts are mistakes.
+constexpr int kMaxThreads = 1024;
+
+bool threads_option_valid(const po::variables_map& vm, const ConfigOptions& o, const char* name) {
+  if (!vm.count("threads")) return true;
+  if (o.threads >= 1 && o.threads <= kMaxThreads) return true;
+  std::cerr << "astromic " << name << ": --threads " << o.threads
+            << " is outside the allowed range 1.." << kMaxThreads
+            << " (leave it out for the config's `threads`, else all cores)\n";
+  return false;
+}
 
 po::options_description config_options(ConfigOptions& o, bool for_run) {
   po::options_description desc("options");
@@ -102,6 +117,7 @@ bool parse_config_command(const std::vector<std::string>& args, ConfigOptions& o
     po::store(po::command_line_parser(args).options(all).positional(positional).style(kStyle).run(),
               vm);
     po::notify(vm);
+    if (!threads_option_valid(vm, o, name)) return false;
   } catch (const po::error& e) {
     std::cerr << "astromic " << name << ": " << e.what() << "\n" << desc;
     return false;
@@ -118,6 +134,87 @@ model::StudyOptions study_options(const ConfigOptions& o) {
   options.overrides = o.overrides;
   options.threads = o.threads;
   return options;
+}
+
+// The study's name names its results folder (results/NAME), so it must be
+// one plain folder name: no path, nothing that climbs out of results/.
+void check_study_name(const model::Study& study, const std::vector<std::string>& overrides) {
+  const std::string& name = study.name;
+  const toml::node* given = study.doc.find("name");
+  const std::string value = given && given->is_string() ? given->as_string()->get() : name;
+  std::string problem;
+  if (name.empty() || (given && given->is_string() && given->as_string()->get().empty()))
+    problem = "is empty";
+  else if (name == "." || name == "..")
+    problem = "is '" + name + "', which names no folder of its own";
+  else if (name.find('/') != std::string::npos)
+    problem = "contains '/': it must be a plain folder name, not a path (use -o for a path)";
+  else if (name.size() > 200)
+    problem = "is longer than 200 characters";
+  else if (std::any_of(name.begin(), name.end(),
+                       [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
+    problem = "contains a control character";
+  if (problem.empty()) return;
+  config::IssueList issues;
+  std::string set_argument;
+  for (const auto& o : overrides) {
+    if (o.compare(0, 5, "name=") == 0) set_argument = o;
+  }
+  if (!set_argument.empty()) {
+    issues.add({"--set " + set_argument, 0, 0}, "name",
+               "'" + value + "' " + problem + " (it names the results folder results/NAME)");
+  } else if (given) {
+    issues.add(study.doc.location("name"), "name",
+               "'" + value + "' " + problem + " (it names the results folder results/NAME)");
+  } else {
+    issues.add({study.doc.file().string(), 0, 0}, "name",
+               "the default name, the config file's stem '" + name + "', " + problem +
+                   "; set `name` in the config");
+  }
+  issues.throw_if_any();
+}
+
+// Environment variables astromic reads: an unknown value is refused at
+// start-up rather than silently ignored.
+bool environment_valid() {
+  const char* simd = std::getenv("ASTROMIC_SIMD");
+  if (!simd || !*simd) return true;
+  const std::string value = simd;
+  for (const char* allowed : {"avx512", "avx2", "baseline"}) {
+    if (value == allowed) return true;
+  }
+  std::cerr << "astromic: ASTROMIC_SIMD='" << value
+            << "' is not one of: avx512, avx2, baseline (unset it for the best instruction set "
+               "of this processor)\n";
+  return false;
+}
+
+// A sweep can run for hours: say before it starts how much work it is.
+void report_work_units(const model::Study& study) {
+  const ParameterSet& p = study.analysis_parameters;
+  const auto count = [&](const std::string& list_key, const std::string& points_key) {
+    if (p.has(list_key)) return static_cast<long>(p.get_real_array(list_key).size());
+    return p.has(points_key) ? static_cast<long>(p.get_int(points_key)) : 0L;
+  };
+  std::string work;
+  if (study.analysis == "campbell" && p.has("points")) {
+    work = std::to_string(p.get_int("points")) + " rotor speeds";
+  } else if (study.analysis == "flutter_boundary" && p.has("scan_points")) {
+    const bool over_speed = p.has("sweep") && p.get_string("sweep") == "rotor_speed";
+    const long points = over_speed ? count("axial_mach", "axial_mach_points")
+                                   : count("rotor_speed_rad_s", "rotor_speed_points");
+    work = std::to_string(points) + " boundary points, each a scan of " +
+           std::to_string(p.get_int("scan_points")) + " stability solves and a bisection";
+    if (p.has("stability_map") && p.get_bool("stability_map")) {
+      const long speeds = count("map_rotor_speed_rad_s", "map_rotor_speed_points");
+      const long machs = count("map_axial_mach", "map_axial_mach_points");
+      work += ", then a stability map of " + std::to_string(speeds) + " x " +
+              std::to_string(machs) + " = " + std::to_string(speeds * machs) + " solves";
+    }
+  }
+  if (work.empty()) return;
+  std::cerr << "astromic run: " << study.analysis << ": " << work << ", on " << study.threads
+            << " thread" << (study.threads == 1 ? "" : "s") << "\n";
 }
 
 results::Json plugin_json(const plugins::PluginRecord& r) {
@@ -139,6 +236,7 @@ int command_check(const std::vector<std::string>& args) {
   try {
     const model::Study study =
         model::load_study(o.config, study_options(o), analyses::analysis_definitions());
+    check_study_name(study, o.overrides);
     std::cout << o.config << ": ok (analysis " << study.analysis << ")\n";
     for (const auto& use : study.uses) {
       std::cout << "  [" << use.section << "] " << use.record->descriptor.name << " "
@@ -158,6 +256,7 @@ int command_run(const std::vector<std::string>& args, const std::string& command
   std::optional<model::Study> study;
   try {
     study.emplace(model::load_study(o.config, study_options(o), analyses::analysis_definitions()));
+    check_study_name(*study, o.overrides);
   } catch (const config::ConfigError& e) {
     print_config_error(e);
     return kExitUsage;
@@ -166,8 +265,10 @@ int command_run(const std::vector<std::string>& args, const std::string& command
       o.output.empty() ? fs::path("results") / study->name : fs::path(o.output);
   std::optional<results::ResultsWriter> writer;
   try {
-    writer.emplace(out_dir, o.force);
-  } catch (const results::ResultsExistError& e) {
+    std::vector<fs::path> config_files;
+    for (const auto& file : study->doc.files_read()) config_files.emplace_back(file);
+    writer.emplace(out_dir, o.force, config_files);
+  } catch (const results::ResultsDestinationError& e) {
     std::cerr << "astromic run: " << e.what() << "\n";
     return kExitUsage;
   }
@@ -180,6 +281,7 @@ int command_run(const std::vector<std::string>& args, const std::string& command
     writer->write_text("config.resolved.toml", study->resolved_toml());
     analyses::AnalysisRun run{*study, *writer, results, progress};
     progress.report("running " + study->analysis + " for " + study->name);
+    report_work_units(*study);
     analysis->run(run);
   } catch (const config::ConfigError& e) {
     print_config_error(e);
@@ -196,7 +298,7 @@ int command_run(const std::vector<std::string>& args, const std::string& command
   }
   writer->write_text("results.json", results.dump() + "\n");
 
-  results::Json manifest = results::Json::object();
+  results::Json manifest = results::ResultsWriter::manifest_header();
   manifest.set("astromic_version", ASTROMIC_VERSION);
   manifest.set("git_commit", ASTROMIC_GIT_COMMIT);
   manifest.set("sdk_abi_version", ASTROMIC_SDK_ABI_VERSION);
@@ -221,8 +323,14 @@ int command_run(const std::vector<std::string>& args, const std::string& command
   manifest.set("start_time_utc", iso_time_utc(start));
   manifest.set("end_time_utc", iso_time_utc(std::chrono::system_clock::now()));
   manifest.set("host", host_name());
-  writer->write_text("manifest.json", manifest.dump() + "\n");
-  writer->commit();
+  writer->write_manifest(manifest);
+  try {
+    writer->commit();
+  } catch (const std::exception& e) {
+    std::cerr << "astromic run: the results could not be moved into " << out_dir.string() << ": "
+              << e.what() << "\n";
+    return kExitAnalysisFailed;
+  }
   std::cout << "results written to " << out_dir.string() << "\n";
   return kExitOk;
 }
@@ -386,6 +494,7 @@ int command_config_reference() {
 }
 
 int dispatch(int argc, char** argv) {
+  if (!environment_valid()) return kExitUsage;
   std::vector<std::string> args(argv + 1, argv + argc);
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);

@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <set>
 #include <sstream>
+
+#include "config/input_file.hpp"
 
 namespace astromic::config {
 
@@ -34,13 +35,6 @@ toml::table parse_text_or_throw(const std::string& text, const std::string& name
   return {};
 }
 
-std::string read_file(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // Replaces every `include = "file"` inside `table` (recursively) by the keys
 // of that file. `stack` holds the files being included, to refuse cycles.
 void expand_includes(toml::table& table, const fs::path& base_dir, std::vector<fs::path>& stack,
@@ -52,13 +46,20 @@ void expand_includes(toml::table& table, const fs::path& base_dir, std::vector<f
     } else {
       const fs::path target = base_dir / include->as_string()->get();
       const fs::path canonical = fs::weakly_canonical(target);
-      if (!fs::exists(target)) {
-        issues.add(where, "include", "included file '" + target.string() + "' does not exist");
+      std::optional<std::string> text;
+      try {
+        text = read_input_file(target);
+      } catch (const InputFileError& error) {
+        issues.add(where, "include",
+                   "included file '" + target.string() + "' " + std::string(error.what()));
+      }
+      if (!text) {
+        // reported above
       } else if (std::find(stack.begin(), stack.end(), canonical) != stack.end()) {
         issues.add(where, "include", "include cycle through '" + target.string() + "'");
       } else {
         try {
-          toml::table included = toml::parse(read_file(target), target.string());
+          toml::table included = toml::parse(*text, target.string());
           files_read.push_back(target.string());
           stack.push_back(canonical);
           expand_includes(included, target.parent_path(), stack, files_read, issues);
@@ -79,8 +80,34 @@ void expand_includes(toml::table& table, const fs::path& base_dir, std::vector<f
   }
 }
 
+// The --set argument as shown in messages: control characters escaped, so
+// that a value holding a newline is visible as such.
+std::string shown_argument(const std::string& assignment) {
+  std::string out;
+  for (char c : assignment) {
+    if (c == '\n')
+      out += "\\n";
+    else if (c == '\r')
+      out += "\\r";
+    else if ((static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == 0x7f)
+      out += "\\x" + std::string(1, "0123456789abcdef"[(c >> 4) & 0xf]) +
+             std::string(1, "0123456789abcdef"[c & 0xf]);
+    else
+      out += c;
+  }
+  return out;
+}
+
 void apply_override(toml::table& root, const std::string& assignment, IssueList& issues) {
-  const SourceLocation where{"--set " + assignment, 0, 0};
+  const SourceLocation where{"--set " + shown_argument(assignment), 0, 0};
+  // TOML would read only the first line of a value and drop the rest
+  // silently; a control character in a key or value is always a mistake.
+  if (shown_argument(assignment) != assignment) {
+    issues.add(where, "",
+               "an override must be one line: this --set argument holds a newline or another "
+               "control character");
+    return;
+  }
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
     issues.add(where, "", "an override must look like key.path=value");
@@ -161,12 +188,15 @@ ConfigDocument ConfigDocument::parse(const std::string& text, const std::string&
 
 ConfigDocument ConfigDocument::load(const fs::path& file,
                                     const std::vector<std::string>& overrides) {
-  if (!fs::exists(file)) {
+  std::string text;
+  try {
+    text = read_input_file(file);
+  } catch (const InputFileError& error) {
     IssueList issues;
-    issues.add({file.string(), 0, 0}, "", "config file does not exist");
+    issues.add({file.string(), 0, 0}, "", "config file " + std::string(error.what()));
     issues.throw_if_any();
   }
-  return parse(read_file(file), file.string(), overrides);
+  return parse(text, file.string(), overrides);
 }
 
 const toml::node* ConfigDocument::find(const std::string& key_path) const {
@@ -311,6 +341,12 @@ std::optional<ParameterValue> convert_value(const Leaf& leaf, const std::string&
         const fs::path given(v);
         if (given.is_relative() && file && !file->empty())
           v = (fs::path(*file).parent_path() / given).lexically_normal().string();
+        // A "path" parameter names a file a plugin reads: refuse here, with
+        // the location, what the plugin could not read safely.
+        if (auto problem = input_file_problem(v)) {
+          issues.add(leaf.where, full_key, "file '" + v + "' " + *problem);
+          return std::nullopt;
+        }
       }
       return ParameterValue{std::move(v)};
     }

@@ -4,6 +4,7 @@
 
 #include <astromic/version.hpp>
 #include <ctime>
+#include <iostream>
 #include <optional>
 
 #include "build_info.hpp"
@@ -32,7 +33,7 @@ std::string host_name() {
 
 results::Json manifest_json(const model::Study& study, const RunRequest& request,
                             std::chrono::system_clock::time_point start) {
-  results::Json manifest = results::Json::object();
+  results::Json manifest = results::ResultsWriter::manifest_header();
   manifest.set("astromic_version", ASTROMIC_VERSION);
   manifest.set("git_commit", ASTROMIC_GIT_COMMIT);
   manifest.set("sdk_abi_version", ASTROMIC_SDK_ABI_VERSION);
@@ -61,6 +62,34 @@ results::Json manifest_json(const model::Study& study, const RunRequest& request
   return manifest;
 }
 
+// A sweep can run for hours: say before it starts how much work it is.
+void report_work_units(const model::Study& study) {
+  const ParameterSet& p = study.analysis_parameters;
+  const auto count = [&](const std::string& list_key, const std::string& points_key) {
+    if (p.has(list_key)) return static_cast<long>(p.get_real_array(list_key).size());
+    return p.has(points_key) ? static_cast<long>(p.get_int(points_key)) : 0L;
+  };
+  std::string work;
+  if (study.analysis == "campbell" && p.has("points")) {
+    work = std::to_string(p.get_int("points")) + " rotor speeds";
+  } else if (study.analysis == "flutter_boundary" && p.has("scan_points")) {
+    const bool over_speed = p.has("sweep") && p.get_string("sweep") == "rotor_speed";
+    const long points = over_speed ? count("axial_mach", "axial_mach_points")
+                                   : count("rotor_speed_rad_s", "rotor_speed_points");
+    work = std::to_string(points) + " boundary points, each a scan of " +
+           std::to_string(p.get_int("scan_points")) + " stability solves and a bisection";
+    if (p.has("stability_map") && p.get_bool("stability_map")) {
+      const long speeds = count("map_rotor_speed_rad_s", "map_rotor_speed_points");
+      const long machs = count("map_axial_mach", "map_axial_mach_points");
+      work += ", then a stability map of " + std::to_string(speeds) + " x " +
+              std::to_string(machs) + " = " + std::to_string(speeds * machs) + " solves";
+    }
+  }
+  if (work.empty()) return;
+  std::cerr << "astromic run: " << study.analysis << ": " << work << ", on " << study.threads
+            << " thread" << (study.threads == 1 ? "" : "s") << "\n";
+}
+
 }  // namespace
 
 results::Json plugin_json(const plugins::PluginRecord& r) {
@@ -76,7 +105,9 @@ results::Json plugin_json(const plugins::PluginRecord& r) {
 
 void run_study(model::Study& study, const RunRequest& request) {
   const auto start = std::chrono::system_clock::now();
-  results::ResultsWriter writer(request.output_dir, request.force);
+  std::vector<fs::path> config_files;
+  for (const auto& file : study.doc.files_read()) config_files.emplace_back(file);
+  results::ResultsWriter writer(request.output_dir, request.force, config_files);
   const Progress progress(request.progress);
   const AnalysisEntry* analysis = find_analysis(study.analysis);
   if (!analysis) throw std::logic_error("no analysis named '" + study.analysis + "'");
@@ -86,10 +117,16 @@ void run_study(model::Study& study, const RunRequest& request) {
   writer.write_text("config.resolved.toml", study.resolved_toml());
   AnalysisRun run{study, writer, results, progress};
   progress.report("running " + study.analysis + " for " + study.name);
+  if (request.report_work_units) report_work_units(study);
   analysis->run(run);
   writer.write_text("results.json", results.dump() + "\n");
-  writer.write_text("manifest.json", manifest_json(study, request, start).dump() + "\n");
-  writer.commit();
+  writer.write_manifest(manifest_json(study, request, start));
+  try {
+    writer.commit();
+  } catch (const std::exception& e) {
+    throw ResultsCommitError("the results could not be moved into " + request.output_dir.string() +
+                             ": " + e.what());
+  }
 }
 
 }  // namespace astromic::analyses

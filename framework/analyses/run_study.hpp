@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 
 #include "analyses/analysis.hpp"
@@ -20,13 +21,21 @@ struct RunRequest {
   std::filesystem::path config_file;  ///< empty for a config given as text
 };
 
+/// The finished results could not be moved into place (exit code 1; the
+/// destination keeps what it held).
+class ResultsCommitError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// How a plugin is described in manifest.json and `astromic plugins --json`.
 results::Json plugin_json(const plugins::PluginRecord& record);
 
 /// Runs the study's analysis and commits the results folder. Throws
-/// results::ResultsExistError before any work when the folder may not be
-/// written; ConfigError, ParameterError, ConvergenceError or DomainError from
-/// the analysis (then nothing is left behind).
+/// results::ResultsDestinationError (or its ResultsExistError) before any
+/// work when the folder may not be written; ConfigError, ParameterError,
+/// ConvergenceError or DomainError from the analysis, ResultsCommitError
+/// from the final move (then nothing is left behind).
 void run_study(model::Study& study, const RunRequest& request);
 
 }  // namespace astromic::analyses

@@ -2,8 +2,10 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <astromic/version.hpp>
 #include <boost/program_options.hpp>
+#include <cstdlib>
 #include <iostream>
 
 #include "analyses/analysis.hpp"
@@ -55,8 +57,21 @@ struct ConfigOptions {
   std::string output;
   bool force = false;
   bool progress = false;
-  int threads = 0;
+  int threads = 0;  ///< 0: not given
 };
+
+// --threads: more threads than this only costs memory (each holds its own
+// aero work space) and start-up time; 0 and negative counts are mistakes.
+constexpr int kMaxThreads = 1024;
+
+bool threads_option_valid(const po::variables_map& vm, const ConfigOptions& o, const char* name) {
+  if (!vm.count("threads")) return true;
+  if (o.threads >= 1 && o.threads <= kMaxThreads) return true;
+  std::cerr << "astromic " << name << ": --threads " << o.threads
+            << " is outside the allowed range 1.." << kMaxThreads
+            << " (leave it out for the config's `threads`, else all cores)\n";
+  return false;
+}
 
 po::options_description config_options(ConfigOptions& o, bool for_run) {
   po::options_description desc("options");
@@ -85,6 +100,7 @@ bool parse_config_command(const std::vector<std::string>& args, ConfigOptions& o
     po::store(po::command_line_parser(args).options(all).positional(positional).style(kStyle).run(),
               vm);
     po::notify(vm);
+    if (!threads_option_valid(vm, o, name)) return false;
   } catch (const po::error& e) {
     std::cerr << "astromic " << name << ": " << e.what() << "\n" << desc;
     return false;
@@ -103,6 +119,59 @@ model::StudyOptions study_options(const ConfigOptions& o) {
   return options;
 }
 
+// The study's name names its results folder (results/NAME), so it must be
+// one plain folder name: no path, nothing that climbs out of results/.
+void check_study_name(const model::Study& study, const std::vector<std::string>& overrides) {
+  const std::string& name = study.name;
+  const toml::node* given = study.doc.find("name");
+  const std::string value = given && given->is_string() ? given->as_string()->get() : name;
+  std::string problem;
+  if (name.empty() || (given && given->is_string() && given->as_string()->get().empty()))
+    problem = "is empty";
+  else if (name == "." || name == "..")
+    problem = "is '" + name + "', which names no folder of its own";
+  else if (name.find('/') != std::string::npos)
+    problem = "contains '/': it must be a plain folder name, not a path (use -o for a path)";
+  else if (name.size() > 200)
+    problem = "is longer than 200 characters";
+  else if (std::any_of(name.begin(), name.end(),
+                       [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
+    problem = "contains a control character";
+  if (problem.empty()) return;
+  config::IssueList issues;
+  std::string set_argument;
+  for (const auto& o : overrides) {
+    if (o.compare(0, 5, "name=") == 0) set_argument = o;
+  }
+  if (!set_argument.empty()) {
+    issues.add({"--set " + set_argument, 0, 0}, "name",
+               "'" + value + "' " + problem + " (it names the results folder results/NAME)");
+  } else if (given) {
+    issues.add(study.doc.location("name"), "name",
+               "'" + value + "' " + problem + " (it names the results folder results/NAME)");
+  } else {
+    issues.add({study.doc.file().string(), 0, 0}, "name",
+               "the default name, the config file's stem '" + name + "', " + problem +
+                   "; set `name` in the config");
+  }
+  issues.throw_if_any();
+}
+
+// Environment variables astromic reads: an unknown value is refused at
+// start-up rather than silently ignored.
+bool environment_valid() {
+  const char* simd = std::getenv("ASTROMIC_SIMD");
+  if (!simd || !*simd) return true;
+  const std::string value = simd;
+  for (const char* allowed : {"avx512", "avx2", "baseline"}) {
+    if (value == allowed) return true;
+  }
+  std::cerr << "astromic: ASTROMIC_SIMD='" << value
+            << "' is not one of: avx512, avx2, baseline (unset it for the best instruction set "
+               "of this processor)\n";
+  return false;
+}
+
 }  // namespace
 
 int command_check(const std::vector<std::string>& args) {
@@ -111,6 +180,7 @@ int command_check(const std::vector<std::string>& args) {
   try {
     const model::Study study =
         model::load_study(o.config, study_options(o), analyses::analysis_definitions());
+    check_study_name(study, o.overrides);
     std::cout << o.config << ": ok (analysis " << study.analysis << ")\n";
     for (const auto& use : study.uses) {
       std::cout << "  [" << use.section << "] " << use.record->descriptor.name << " "
@@ -129,6 +199,7 @@ int command_run(const std::vector<std::string>& args, const std::string& command
   std::optional<model::Study> study;
   try {
     study.emplace(model::load_study(o.config, study_options(o), analyses::analysis_definitions()));
+    check_study_name(*study, o.overrides);
   } catch (const config::ConfigError& e) {
     print_config_error(e);
     return kExitUsage;
@@ -137,13 +208,17 @@ int command_run(const std::vector<std::string>& args, const std::string& command
   request.output_dir = o.output.empty() ? fs::path("results") / study->name : fs::path(o.output);
   request.force = o.force;
   request.progress = o.progress || isatty(STDERR_FILENO);
+  request.report_work_units = true;
   request.command_line = command_line;
   request.config_file = o.config;
   try {
     analyses::run_study(*study, request);
-  } catch (const results::ResultsExistError& e) {
+  } catch (const results::ResultsDestinationError& e) {
     std::cerr << "astromic run: " << e.what() << "\n";
     return kExitUsage;
+  } catch (const analyses::ResultsCommitError& e) {
+    std::cerr << "astromic run: " << e.what() << "\n";
+    return kExitAnalysisFailed;
   } catch (const config::ConfigError& e) {
     print_config_error(e);
     return kExitUsage;
@@ -320,6 +395,7 @@ int command_config_reference() {
 }
 
 int dispatch(int argc, char** argv) {
+  if (!environment_valid()) return kExitUsage;
   std::vector<std::string> args(argv + 1, argv + argc);
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);

@@ -15,7 +15,8 @@ The package drives the same C++ code as the ``astromic`` command::
     c.loads.shape                         # (72, 2, 2): [[l_hh, l_ha], [l_ah, l_aa]]
 
 Errors are exceptions: ConfigError (with file, line, column, key),
-ConvergenceError, DomainError, PluginError, ResultsExistError; all derive
+ConvergenceError, DomainError, PluginError, ResultsDestinationError and its
+ResultsExistError; all derive
 from astromic.Error. Units are SI, as in configs; angles in degrees where the
 name says ``_deg``. Conventions: docs/theory/aero-conventions.md and
 docs/theory/eigenproblem.md.
@@ -32,7 +33,7 @@ import numpy as _np
 
 from . import _paths
 from ._errors import (ConfigError, ConvergenceError, DomainError, Error, PluginError,
-                      ResultsExistError)
+                      ResultsDestinationError, ResultsExistError)
 
 
 def _add_plugin_folder():
@@ -51,7 +52,7 @@ _add_plugin_folder()
 from . import _astromic  # noqa: E402  (needs the plugin path first)
 
 _astromic._set_error_types(ConfigError, ConvergenceError, DomainError, PluginError,
-                           ResultsExistError)
+                           ResultsExistError, ResultsDestinationError)
 
 __version__ = _astromic.__version__
 git_commit = _astromic.git_commit
@@ -60,7 +61,7 @@ sdk_abi_version = _astromic.sdk_abi_version
 __all__ = [
     "load", "loads", "Study", "Results", "coefficients", "Coefficients", "plugins", "describe",
     "Error", "ConfigError", "ConvergenceError", "DomainError", "PluginError",
-    "ResultsExistError", "__version__",
+    "ResultsExistError", "ResultsDestinationError", "__version__",
 ]
 
 

@@ -35,5 +35,10 @@ class PluginError(Error, LookupError):
     """A plugin is missing, of the wrong kind, or failed to load."""
 
 
-class ResultsExistError(Error, FileExistsError):
-    """The results folder exists and may not be replaced."""
+class ResultsDestinationError(Error, OSError):
+    """The results folder cannot be used: not astromic's own folder (never
+    replaced, even with ``force``), a concurrent run, a bad path."""
+
+
+class ResultsExistError(ResultsDestinationError, FileExistsError):
+    """The results folder exists and ``force`` was not given."""

@@ -31,7 +31,8 @@ namespace {
 // that they carry file/line/column/key attributes and can be caught by
 // users without importing the compiled module).
 struct ErrorTypes {
-  py::object config_error, convergence_error, domain_error, plugin_error, results_exist_error;
+  py::object config_error, convergence_error, domain_error, plugin_error, results_exist_error,
+      results_destination_error;
 };
 
 ErrorTypes& error_types() {
@@ -71,6 +72,9 @@ auto translated(Body&& body) -> decltype(body()) {
     raise_config_error(config::ConfigError(issues.issues()));
   } catch (const results::ResultsExistError& e) {
     PyErr_SetString(error_types().results_exist_error.ptr(), e.what());
+    throw py::error_already_set();
+  } catch (const results::ResultsDestinationError& e) {
+    PyErr_SetString(error_types().results_destination_error.ptr(), e.what());
     throw py::error_already_set();
   } catch (const ConvergenceError& e) {
     PyErr_SetString(error_types().convergence_error.ptr(), e.what());
@@ -324,8 +328,8 @@ PYBIND11_MODULE(_astromic, m) {
   m.def(
       "_set_error_types",
       [](py::object config, py::object convergence, py::object domain, py::object plugin,
-         py::object exists) {
-        error_types() = {config, convergence, domain, plugin, exists};
+         py::object exists, py::object destination) {
+        error_types() = {config, convergence, domain, plugin, exists, destination};
       },
       "Called once by the package with its exception classes.");
   m.def("plugins", &plugins_list, py::arg("kind") = py::none());

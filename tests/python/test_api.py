@@ -167,6 +167,12 @@ def test_run_to_a_folder_and_overrides(tmp_path):
     with pytest.raises(astromic.ResultsExistError):
         study.run(out)
     study.run(out, force=True)
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("keep me")
+    with pytest.raises(astromic.ResultsDestinationError):
+        study.run(mine, force=True)
+    assert (mine / "notes.txt").read_text() == "keep me"
 
 
 def test_config_errors_carry_the_location(tmp_path):

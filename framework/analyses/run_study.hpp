@@ -17,6 +17,7 @@ struct RunRequest {
   std::filesystem::path output_dir;
   bool force = false;                 ///< replace an existing results folder
   bool progress = false;              ///< progress lines on stderr
+  bool report_work_units = false;     ///< say on stderr how much work a sweep is
   std::string command_line;           ///< recorded in manifest.json
   std::filesystem::path config_file;  ///< empty for a config given as text
 };

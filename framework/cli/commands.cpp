@@ -12,6 +12,7 @@
 
 #include "analyses/analysis.hpp"
 #include "build_info.hpp"
+#include "config/input_file.hpp"
 #include "results/sha256.hpp"
 
 namespace astromic::cli {
@@ -189,6 +190,16 @@ bool environment_valid() {
   return false;
 }
 
+// The hash of a config file for the manifest, read with the same limits as
+// the config itself (it may have been replaced while the analysis ran).
+std::string input_sha256(const fs::path& file) {
+  try {
+    return results::sha256_hex(config::read_input_file(file));
+  } catch (const config::InputFileError& e) {
+    return std::string("unreadable: ") + e.what();
+  }
+}
+
 // A sweep can run for hours: say before it starts how much work it is.
 void report_work_units(const model::Study& study) {
   const ParameterSet& p = study.analysis_parameters;
@@ -203,8 +214,9 @@ void report_work_units(const model::Study& study) {
     const bool over_speed = p.has("sweep") && p.get_string("sweep") == "rotor_speed";
     const long points = over_speed ? count("axial_mach", "axial_mach_points")
                                    : count("rotor_speed_rad_s", "rotor_speed_points");
-    work = std::to_string(points) + " boundary points, each a scan of " +
-           std::to_string(p.get_int("scan_points")) + " stability solves and a bisection";
+    work = std::to_string(points) + (points == 1 ? " boundary point" : " boundary points") +
+           ", each a scan of " + std::to_string(p.get_int("scan_points")) +
+           " stability solves and a bisection";
     if (p.has("stability_map") && p.get_bool("stability_map")) {
       const long speeds = count("map_rotor_speed_rad_s", "map_rotor_speed_points");
       const long machs = count("map_axial_mach", "map_axial_mach_points");
@@ -307,11 +319,11 @@ int command_run(const std::vector<std::string>& args, const std::string& command
   for (const auto& file : study->doc.files_read()) {
     results::Json c = results::Json::object();
     c.set("file", fs::weakly_canonical(file).string());
-    c.set("sha256", results::sha256_file(file));
+    c.set("sha256", input_sha256(file));
     configs.push(std::move(c));
   }
   manifest.set("config_files", std::move(configs));
-  manifest.set("config_sha256", results::sha256_file(o.config));
+  manifest.set("config_sha256", input_sha256(o.config));
   results::Json plugin_list = results::Json::array();
   for (const auto& use : study->uses) {
     results::Json p = plugin_json(*use.record);

@@ -86,7 +86,7 @@ bool is_our_partial_folder(const fs::path& dir) {
   struct stat marker {};
   if (lstat_path(dir / kPartialMarker, marker) && S_ISREG(marker.st_mode)) return true;
   // Left by a version that wrote no marker: config.resolved.toml came first.
-  struct stat resolved{};
+  struct stat resolved {};
   if (lstat_path(dir / "config.resolved.toml", resolved) && S_ISREG(resolved.st_mode)) return true;
   return manifest_is_ours(dir) || is_empty_folder(dir);
 }
@@ -347,6 +347,12 @@ void ResultsWriter::recover_interrupted_runs() {
                 << shown(path) << "\n";
       continue;
     }
+    if (l.old && !destination_missing && !is_astromic_results_folder(parent_ / leaf_)) {
+      std::cerr << "astromic: warning: kept " << shown(path)
+                << ", old results that a killed replacement had moved aside, because "
+                << shown(final_dir_) << " is now something else\n";
+      continue;
+    }
     if (is_our_partial_folder(path)) {
       remove_our_folder(path);
     } else {
@@ -440,8 +446,7 @@ void ResultsWriter::commit() {
     // the old results in `old_name`, which the next run puts back.
     const std::string old_name = temp_name + ".old";
     if (::renameat(parent_fd_, leaf_.c_str(), parent_fd_, old_name.c_str()) != 0) {
-      refuse("cannot move the old results folder " + shown(final_dir_) +
-             " aside: " + errno_text());
+      refuse("cannot move the old results folder " + shown(final_dir_) + " aside: " + errno_text());
     }
     step("moved-old-aside");
     if (::renameat(parent_fd_, temp_name.c_str(), parent_fd_, leaf_.c_str()) != 0) {

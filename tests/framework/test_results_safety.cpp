@@ -72,6 +72,10 @@ struct KillCase {
   bool new_expected;  ///< the new results, not the old, survive
 };
 
+void PrintTo(const KillCase& c, std::ostream* os) {
+  *os << c.step << (c.exchange ? " (exchange)" : " (two renames)");
+}
+
 class KillDuringReplacement : public ::testing::TestWithParam<KillCase> {};
 
 }  // namespace

@@ -142,7 +142,15 @@ model::StudyOptions study_options(const ConfigOptions& o) {
 void check_study_name(const model::Study& study, const std::vector<std::string>& overrides) {
   const std::string& name = study.name;
   const toml::node* given = study.doc.find("name");
-  const std::string value = given && given->is_string() ? given->as_string()->get() : name;
+  std::string value;  // as shown in the message: control characters escaped
+  for (char c : given && given->is_string() ? given->as_string()->get() : name) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+      value += c == '\n' ? std::string("\\n")
+                         : "\\x" + std::string(1, "0123456789abcdef"[(c >> 4) & 0xf]) +
+                               std::string(1, "0123456789abcdef"[c & 0xf]);
+    else
+      value += c;
+  }
   std::string problem;
   if (name.empty() || (given && given->is_string() && given->as_string()->get().empty()))
     problem = "is empty";

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "build_info.hpp"
+#include "config/input_file.hpp"
 #include "results/sha256.hpp"
 
 namespace astromic::analyses {
@@ -31,37 +32,6 @@ std::string host_name() {
   return buffer;
 }
 
-results::Json manifest_json(const model::Study& study, const RunRequest& request,
-                            std::chrono::system_clock::time_point start) {
-  results::Json manifest = results::ResultsWriter::manifest_header();
-  manifest.set("astromic_version", ASTROMIC_VERSION);
-  manifest.set("git_commit", ASTROMIC_GIT_COMMIT);
-  manifest.set("sdk_abi_version", ASTROMIC_SDK_ABI_VERSION);
-  manifest.set("command_line", request.command_line);
-  results::Json configs = results::Json::array();
-  for (const auto& file : study.doc.files_read()) {
-    results::Json c = results::Json::object();
-    c.set("file", fs::weakly_canonical(file).string());
-    c.set("sha256", results::sha256_file(file));
-    configs.push(std::move(c));
-  }
-  manifest.set("config_files", std::move(configs));
-  if (!request.config_file.empty())
-    manifest.set("config_sha256", results::sha256_file(request.config_file));
-  results::Json plugin_list = results::Json::array();
-  for (const auto& use : study.uses) {
-    results::Json p = plugin_json(*use.record);
-    p.set("section", use.section);
-    plugin_list.push(std::move(p));
-  }
-  manifest.set("plugins", std::move(plugin_list));
-  manifest.set("threads", study.threads);
-  manifest.set("start_time_utc", iso_time_utc(start));
-  manifest.set("end_time_utc", iso_time_utc(std::chrono::system_clock::now()));
-  manifest.set("host", host_name());
-  return manifest;
-}
-
 // A sweep can run for hours: say before it starts how much work it is.
 void report_work_units(const model::Study& study) {
   const ParameterSet& p = study.analysis_parameters;
@@ -76,8 +46,9 @@ void report_work_units(const model::Study& study) {
     const bool over_speed = p.has("sweep") && p.get_string("sweep") == "rotor_speed";
     const long points = over_speed ? count("axial_mach", "axial_mach_points")
                                    : count("rotor_speed_rad_s", "rotor_speed_points");
-    work = std::to_string(points) + " boundary points, each a scan of " +
-           std::to_string(p.get_int("scan_points")) + " stability solves and a bisection";
+    work = std::to_string(points) + (points == 1 ? " boundary point" : " boundary points") +
+           ", each a scan of " + std::to_string(p.get_int("scan_points")) +
+           " stability solves and a bisection";
     if (p.has("stability_map") && p.get_bool("stability_map")) {
       const long speeds = count("map_rotor_speed_rad_s", "map_rotor_speed_points");
       const long machs = count("map_axial_mach", "map_axial_mach_points");
@@ -88,6 +59,47 @@ void report_work_units(const model::Study& study) {
   if (work.empty()) return;
   std::cerr << "astromic run: " << study.analysis << ": " << work << ", on " << study.threads
             << " thread" << (study.threads == 1 ? "" : "s") << "\n";
+}
+
+// The hash of a config file for the manifest, read with the same limits as
+// the config itself (it may have been replaced while the analysis ran).
+std::string input_sha256(const fs::path& file) {
+  try {
+    return results::sha256_hex(config::read_input_file(file));
+  } catch (const config::InputFileError& e) {
+    return std::string("unreadable: ") + e.what();
+  }
+}
+
+results::Json manifest_json(const model::Study& study, const RunRequest& request,
+                            std::chrono::system_clock::time_point start) {
+  results::Json manifest = results::ResultsWriter::manifest_header();
+  manifest.set("astromic_version", ASTROMIC_VERSION);
+  manifest.set("git_commit", ASTROMIC_GIT_COMMIT);
+  manifest.set("sdk_abi_version", ASTROMIC_SDK_ABI_VERSION);
+  manifest.set("command_line", request.command_line);
+  results::Json configs = results::Json::array();
+  for (const auto& file : study.doc.files_read()) {
+    results::Json c = results::Json::object();
+    c.set("file", fs::weakly_canonical(file).string());
+    c.set("sha256", input_sha256(file));
+    configs.push(std::move(c));
+  }
+  manifest.set("config_files", std::move(configs));
+  if (!request.config_file.empty())
+    manifest.set("config_sha256", input_sha256(request.config_file));
+  results::Json plugin_list = results::Json::array();
+  for (const auto& use : study.uses) {
+    results::Json p = plugin_json(*use.record);
+    p.set("section", use.section);
+    plugin_list.push(std::move(p));
+  }
+  manifest.set("plugins", std::move(plugin_list));
+  manifest.set("threads", study.threads);
+  manifest.set("start_time_utc", iso_time_utc(start));
+  manifest.set("end_time_utc", iso_time_utc(std::chrono::system_clock::now()));
+  manifest.set("host", host_name());
+  return manifest;
 }
 
 }  // namespace

@@ -5,6 +5,7 @@ add_library(astromic_framework STATIC
   config/config_error.cpp
   config/config_document.cpp
   plugins/plugin_registry.cpp
+  plugins/plugin_probe.cpp
   model/strip_flow.cpp
   model/aero_matrices.cpp
   model/study.cpp
@@ -19,6 +20,7 @@ add_library(astromic_framework STATIC
   analyses/campbell.cpp
   analyses/stability.cpp
   analyses/flutter_boundary.cpp
+  analyses/flutter_boundary_checks.cpp
   analyses/section_comparison.cpp)
 target_include_directories(astromic_framework PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)

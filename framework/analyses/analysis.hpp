@@ -16,6 +16,9 @@ class Progress {
  public:
   explicit Progress(bool enabled) : enabled_(enabled) {}
   void report(const std::string& line) const;
+  /// Always on stderr, progress or not: what a user must not miss (numbers
+  /// that did not converge).
+  void warn(const std::string& line) const;
   bool enabled() const { return enabled_; }
 
  private:
@@ -31,6 +34,12 @@ struct AnalysisRun {
 
 using AnalysisFunction = void (*)(AnalysisRun& run);
 
+/// Every analysis states whether its numbers converged: results.json gets
+/// "converged" (true when `unconverged` is empty) and "unconverged" (one
+/// line per number that did not), and each line goes to stderr. Only
+/// reached with unconverged_modes = "report"; otherwise such a run fails.
+void record_convergence(AnalysisRun& run, const std::vector<std::string>& unconverged);
+
 struct AnalysisEntry {
   model::AnalysisDefinition definition;
   AnalysisFunction run = nullptr;
@@ -45,5 +54,8 @@ AnalysisEntry campbell_analysis();
 AnalysisEntry stability_analysis();
 AnalysisEntry flutter_boundary_analysis();
 AnalysisEntry section_comparison_analysis();
+
+/// Checks of [flutter_boundary] (flutter_boundary_checks.cpp).
+void check_flutter_boundary(model::SectionCheck& check);
 
 }  // namespace astromic::analyses

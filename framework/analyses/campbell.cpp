@@ -3,6 +3,7 @@
 // labelled by its dominant kinetic-energy family at the first speed.
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "analyses/analysis.hpp"
@@ -41,7 +42,7 @@ void run_campbell(AnalysisRun& run) {
   int modes = 0;
   for (int i = 0; i < points; ++i) {
     op.rotor_speed_rad_s = speeds[i];
-    const BladeMatrices blade = run.study.structure->assemble(op, BladeModification{});
+    const BladeMatrices blade = model::assemble_blade(run.study, op, BladeModification{});
     const InVacuoModes m = in_vacuo_modes(blade);
     const Eigen::MatrixXcd shapes = m.shapes.cast<std::complex<double>>();
     if (i == 0) {
@@ -101,6 +102,7 @@ void run_campbell(AnalysisRun& run) {
   campbell.set("modes", std::move(list));
   campbell.set("engine_orders", results::Json::numbers(engine_orders));
   run.results.set("campbell", std::move(campbell));
+  record_convergence(run, {});  // the in-vacuo eigenproblem either succeeds or throws
 
   double top_hz = 0;
   for (const auto& f : frequency) {
@@ -133,6 +135,33 @@ void run_campbell(AnalysisRun& run) {
   body << "\n";
   const auto plot = plots::render(run.out.path(""), "campbell", body.str());
   if (!plot.rendered) run.progress.report(plot.message);
+}
+
+// Each end of the speed range in one unit only; start below stop.
+void check_campbell(model::SectionCheck& check) {
+  const auto& p = check.values();
+  std::optional<double> end[2];
+  const char* names[2] = {"start", "stop"};
+  for (int i = 0; i < 2; ++i) {
+    const std::string rad_s = std::string("rotor_speed_") + names[i] + "_rad_s";
+    const std::string rpm = std::string("rotor_speed_") + names[i] + "_rpm";
+    if (check.given(rad_s) && check.given(rpm)) {
+      check.error(rpm, "give " + rad_s + " or " + rpm + ", not both");
+      continue;
+    }
+    if (p.has(rpm)) {
+      end[i] = p.get_real(rpm) / kRpmPerRadS;
+    } else if (p.has(rad_s)) {
+      end[i] = p.get_real(rad_s);
+    }
+  }
+  if (end[0] && end[1] && !(*end[1] > *end[0])) {
+    const std::string stop_key =
+        p.has("rotor_speed_stop_rpm") ? "rotor_speed_stop_rpm" : "rotor_speed_stop_rad_s";
+    check.error(stop_key, "the speed range is reversed or empty: stop " +
+                              results::format_number(*end[1]) + " rad/s must exceed start " +
+                              results::format_number(*end[0]) + " rad/s");
+  }
 }
 
 }  // namespace
@@ -200,6 +229,7 @@ AnalysisEntry campbell_analysis() {
        {},
        "engine-order lines drawn on the diagram"},
   };
+  entry.definition.check = check_campbell;
   entry.run = run_campbell;
   return entry;
 }

@@ -1,8 +1,10 @@
 #include "analyses/cascade_modes.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
+#include <sstream>
 #include <type_traits>
 
 #include "results/json.hpp"
@@ -79,7 +81,7 @@ std::vector<ParameterSpec> mode_settings_parameters() {
        ParameterValue{std::string("fail")},
        {},
        {},
-       {},
+       {"fail", "report"},
        "fail: a mode whose frequency iteration does not converge stops the run; report: it is "
        "written with converged = false and left out of derived numbers"},
   };
@@ -114,8 +116,49 @@ CascadeModesSettings read_mode_settings(const ParameterSet& p) {
   return s;
 }
 
+void check_mode_settings(model::SectionCheck& check) {
+  const std::vector<std::string> known = {"flap", "edge", "torsion"};
+  if (check.has("families")) {
+    const auto& families = check.values().get_string_array("families");
+    if (families.empty()) {
+      check.error("families", "no mode family selected: give one or more of flap, edge, torsion");
+    }
+    for (const auto& f : families) {
+      if (std::find(known.begin(), known.end(), f) != known.end()) continue;
+      const std::string hint = config::did_you_mean(f, known);
+      check.error("families", "family '" + f + "' is not one of flap, edge, torsion" +
+                                  (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+    }
+  }
+  if (check.has("frequency_window")) {
+    const auto window = check.values().get_real_array("frequency_window");
+    if (window.size() != 2) {
+      check.error("frequency_window",
+                  "expected [min, max] (2 numbers), got " + std::to_string(window.size()));
+    } else if (!(window[1] > window[0])) {
+      check.error("frequency_window", "[" + results::format_number(window[0]) + ", " +
+                                          results::format_number(window[1]) +
+                                          "] is reversed or empty: max must exceed min");
+    }
+  }
+}
+
+std::vector<std::string> unconverged_modes(const CascadeModesResult& r, const std::string& prefix) {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < r.modes.size(); ++i) {
+    const auto& m = r.modes[i];
+    if (m.converged) continue;
+    std::ostringstream os;
+    os.precision(6);
+    os << prefix << "mode " << i + 1 << " at " << m.summary.frequency_hz << " Hz, IBPA "
+       << m.summary.ibpa_deg << " deg: not converged after " << m.iterations << " iterations";
+    out.push_back(os.str());
+  }
+  return out;
+}
+
 double first_torsion_frequency(const model::Study& study, const OperatingPoint& op) {
-  const BladeMatrices blade = study.structure->assemble(op, BladeModification{});
+  const BladeMatrices blade = model::assemble_blade(study, op, BladeModification{});
   const InVacuoModes modes = in_vacuo_modes(blade);
   for (Eigen::Index i = 0; i < modes.omega_rad_s.size(); ++i) {
     if (dominant_family(modes.family_fraction[i]) == ModeFamily::torsion)
@@ -362,6 +405,38 @@ CascadeModesResult cascade_modes(const model::Study& study, const OperatingPoint
       continue;
     }
     chosen.push_back(pair);
+  }
+  if (chosen.empty()) {
+    // An empty result would read as "stable": refuse instead, saying where
+    // the modes are.
+    std::ostringstream os;
+    os.precision(4);
+    os << "no mode of the families [";
+    for (std::size_t i = 0; i < settings.selection.families.size(); ++i)
+      os << (i ? ", " : "") << settings.selection.families[i];
+    os << "] has nu_bar = omega/omega0 in [" << settings.selection.min_frequency_ratio << ", "
+       << settings.selection.max_frequency_ratio << "] (omega0 " << result.omega0_rad_s
+       << " rad/s); the modes at omega0 have nu_bar";
+    std::array<std::pair<double, double>, 3> range;
+    range.fill({1e300, -1e300});
+    for (const auto& pair : start) {
+      const EigenSummary s = summarize(pair, result.problem, result.cascade.blades);
+      auto& [lo, hi] = range[static_cast<int>(s.family)];
+      lo = std::min(lo, s.nu_bar);
+      hi = std::max(hi, s.nu_bar);
+    }
+    bool first = true;
+    for (int f = 0; f < 3; ++f) {
+      if (range[f].first > range[f].second) continue;
+      os << (first ? " " : "; ") << to_string(static_cast<ModeFamily>(f)) << " " << range[f].first
+         << " to " << range[f].second;
+      first = false;
+    }
+    if (first) os << ": none (the solver returned no mode)";
+    if (study.analysis.empty() || study.doc.file().empty()) throw DomainError(os.str());
+    const std::string key = study.analysis + ".frequency_window";
+    throw config::ConfigError(std::vector<config::ConfigIssue>{
+        config::ConfigIssue{study.doc.location(key), key, os.str()}});
   }
   // With least_stable_only = n, the modes go least stable (at omega0) first.
   std::vector<double> start_mu;

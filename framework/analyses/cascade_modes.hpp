@@ -62,14 +62,23 @@ struct CascadeModesResult {
 CascadeModesSettings read_mode_settings(const ParameterSet& p);
 /// The parameter specs for those keys, to append to an analysis' table.
 std::vector<ParameterSpec> mode_settings_parameters();
+/// Their checks beyond the table (families, frequency_window), for an
+/// analysis' AnalysisCheck.
+void check_mode_settings(model::SectionCheck& check);
 
 /// Throws ConvergenceError when a mode of interest does not converge (unless
-/// settings.report_unconverged).
+/// settings.report_unconverged), and a ConfigError (at the analysis'
+/// frequency_window) when no mode of the families lies in the window.
 CascadeModesResult cascade_modes(const model::Study& study, const OperatingPoint& op,
                                  const CascadeModesSettings& settings);
 
 /// First torsion (else lowest) in-vacuo frequency of the tuned blade.
 double first_torsion_frequency(const model::Study& study, const OperatingPoint& op);
+
+/// One line per mode that did not converge ("mode 3 at 12.5 Hz, IBPA 45 deg:
+/// 30 iterations"), each prefixed with `prefix`.
+std::vector<std::string> unconverged_modes(const CascadeModesResult& r,
+                                           const std::string& prefix = "");
 
 /// eigenvalues list entries and CSV rows.
 results::Json eigenvalues_json(const CascadeModesResult& r);

@@ -595,6 +595,7 @@ AnalysisEntry flutter_boundary_analysis() {
   };
   for (auto& spec : mode_settings_parameters()) params.push_back(spec);
   entry.definition.needs_aero = true;
+  entry.definition.check = check_flutter_boundary;  // flutter_boundary_checks.cpp
   entry.run = run_boundary;
   return entry;
 }

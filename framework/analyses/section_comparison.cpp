@@ -2,8 +2,10 @@
 // eigenvalues from the configured structural model (the beam) and from
 // typical sections derived from the same blade at several span stations,
 // with the rms distance between each section's eigenvalues and the beam's.
+#include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "analyses/analysis.hpp"
@@ -61,9 +63,11 @@ void run_comparison(AnalysisRun& run) {
     base.set("beam_modes", structure_use->parameters.values().at("modes.flap"));
   }
 
+  std::vector<std::string> unconverged = unconverged_modes(beam_modes, "beam: ");
   results::CsvTable table;
-  table.columns = {"span_station", "rms_distance",         "rms_distance_unstable_phases",
-                   "max_mu_bar",   "torsion_frequency_hz", "phases_compared"};
+  table.columns = {"span_station",     "rms_distance",         "rms_distance_unstable_phases",
+                   "max_mu_bar",       "torsion_frequency_hz", "phases_compared",
+                   "unconverged_modes"};
   results::Json sections = results::Json::array();
   std::ostringstream beam_data;
   beam_data << "# mu_bar nu_bar ibpa_deg (beam)\n";
@@ -74,13 +78,22 @@ void run_comparison(AnalysisRun& run) {
   run.out.write_text("beam.dat", beam_data.str());
   std::string plot_lines =
       "'beam.dat' using 1:2 with points pt 7 ps 1.6 lc rgb 'black' title 'beam model'";
-  double best_rms = 1e300, best_station = 0;
+  std::optional<double> best_rms, best_station;
   for (std::size_t i = 0; i < stations.size(); ++i) {
     ParameterSet params = base;
     params.set("span_fraction", stations[i]);
     run.progress.report("section_comparison: typical section at eta = " +
                         std::to_string(stations[i]));
     model::Study section;
+    section.doc = beam.doc;  // for locating config errors found while solving
+    section.analysis = beam.analysis;
+    section.uses = beam.uses;
+    for (auto& use : section.uses) {
+      if (use.section == "structure") {
+        use.record = &record;
+        use.parameters = params;
+      }
+    }
     section.structure = beam.registry.create_as<StructuralModel>(record, params);
     section.mistuning = beam.mistuning;
     section.solver = beam.solver;
@@ -89,7 +102,7 @@ void run_comparison(AnalysisRun& run) {
     section.operating_point = op;
     const CascadeModesResult modes = cascade_modes(section, op, settings);
     const auto section_by_phase = by_phase(modes);
-    double sum = 0, sum_unstable = 0, max_mu = -1e300;
+    double sum = 0, sum_unstable = 0, max_mu = NAN;
     int count = 0, count_unstable = 0;
     for (const auto& [phase, lambda] : beam_by_phase) {
       auto it = section_by_phase.find(phase);
@@ -103,25 +116,33 @@ void run_comparison(AnalysisRun& run) {
       }
     }
     for (const auto& m : modes.modes)
-      if (m.converged) max_mu = std::max(max_mu, m.summary.mu_bar);
-    if (!modes.unconverged.empty())
-      run.progress.report("section_comparison: eta = " + std::to_string(stations[i]) + ": " +
-                          modes.unconverged);
+      if (m.converged)
+        max_mu = std::isnan(max_mu) ? m.summary.mu_bar : std::max(max_mu, m.summary.mu_bar);
+    const std::vector<std::string> station_unconverged =
+        unconverged_modes(modes, "eta " + results::format_number(stations[i]) + ": ");
+    unconverged.insert(unconverged.end(), station_unconverged.begin(), station_unconverged.end());
+    // No phase in common: no distance (null in results.json, with the reason).
     const double rms = count ? std::sqrt(sum / count) : NAN;
     const double rms_unstable = count_unstable ? std::sqrt(sum_unstable / count_unstable) : NAN;
-    if (count && rms < best_rms) {
+    if (count && (!best_rms || rms < *best_rms)) {
       best_rms = rms;
       best_station = stations[i];
     }
     const double torsion_hz = modes.modes.empty() ? NAN : modes.modes.front().summary.frequency_hz;
     table.add_row({results::format_number(stations[i]), results::format_number(rms),
                    results::format_number(rms_unstable), results::format_number(max_mu),
-                   results::format_number(torsion_hz), std::to_string(count)});
+                   results::format_number(torsion_hz), std::to_string(count),
+                   std::to_string(station_unconverged.size())});
     results::Json s = results::Json::object();
     s.set("span_station", stations[i]);
     s.set("rms_distance", rms);
+    if (!count) {
+      s.set("rms_distance_missing_because",
+            "no converged mode shares an interblade phase with the beam's converged modes");
+    }
     s.set("rms_distance_unstable_phases", rms_unstable);
     s.set("max_mu_bar", max_mu);
+    s.set("converged", station_unconverged.empty());
     s.set("eigenvalues", eigenvalues_json(modes));
     sections.push(std::move(s));
     std::ostringstream data;
@@ -143,8 +164,19 @@ void run_comparison(AnalysisRun& run) {
   run.results.set("beam_eigenvalues", eigenvalues_json(beam_modes));
   run.results.set("strips", strips_json(beam_modes.strips));
   run.results.set("sections", std::move(sections));
-  run.results.set("best_span_station", best_station);
-  run.results.set("best_rms_distance", best_rms);
+  if (best_rms) {
+    run.results.set("best_span_station", *best_station);
+    run.results.set("best_rms_distance", *best_rms);
+  } else {
+    const std::string why =
+        "no span station has a converged mode at an interblade phase of the beam's converged modes";
+    if (!settings.report_unconverged) throw DomainError("section_comparison: " + why);
+    run.results.set("best_span_station", nullptr);
+    run.results.set("best_rms_distance", nullptr);
+    run.results.set("best_missing_because", why);
+    unconverged.push_back("best_rms_distance: " + why);
+  }
+  record_convergence(run, unconverged);
 
   std::ostringstream body;
   body << "set title " << plots::quoted("Beam vs typical sections: " + run.study.name) << "\n"
@@ -157,6 +189,50 @@ void run_comparison(AnalysisRun& run) {
        << "plot " << plot_lines << "\n";
   const auto plot = plots::render(run.out.path(""), "comparison", body.str(), 1200, 750);
   if (!plot.rendered) run.progress.report(plot.message);
+}
+
+// The section plugin must be a structural model other than [structure]'s
+// that derives a typical section from the blade definition.
+void check_comparison(model::SectionCheck& check) {
+  check_mode_settings(check);
+  const auto& p = check.values();
+  if (p.has("span_stations") && p.get_real_array("span_stations").empty()) {
+    check.error("span_stations", "no span station: give one or more span fractions in [0, 1]");
+  }
+  if (!p.has("section_plugin")) return;
+  const std::string name = p.get_string("section_plugin");
+  const auto& registry = check.study().registry;
+  const plugins::PluginRecord* record = registry.find(name);
+  if (!record || record->descriptor.kind != PluginKind::structural_model) {
+    std::vector<std::string> names;
+    for (const auto* r : registry.list(PluginKind::structural_model))
+      names.push_back(r->descriptor.name);
+    const std::string hint = config::did_you_mean(name, names);
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    check.error("section_plugin", "no structural_model plugin named '" + name + "'" +
+                                      (hint.empty() ? "" : " (did you mean '" + hint + "'?)") +
+                                      "; found: " + list);
+    return;
+  }
+  if (name == model::plugin_name(check.study(), "structure")) {
+    check.error("section_plugin", "'" + name +
+                                      "' is the [structure] plugin: the beam would be compared "
+                                      "with itself (use a typical-section plugin)");
+    return;
+  }
+  bool has_span = false, derives = false;
+  for (const auto& spec : record->descriptor.parameters) {
+    if (spec.name == "span_fraction") has_span = true;
+    if (spec.name == "mode" && std::find(spec.choices.begin(), spec.choices.end(),
+                                         "derived_from_blade") != spec.choices.end())
+      derives = true;
+  }
+  if (!has_span || !derives) {
+    check.error("section_plugin", "plugin '" + name +
+                                      "' cannot derive a typical section from the blade (it "
+                                      "declares no span_fraction and mode = derived_from_blade)");
+  }
 }
 
 }  // namespace
@@ -188,6 +264,7 @@ AnalysisEntry section_comparison_analysis() {
   for (auto& spec : mode_settings_parameters()) entry.definition.parameters.push_back(spec);
   entry.definition.needs_operating_point = true;
   entry.definition.needs_aero = true;
+  entry.definition.check = check_comparison;
   entry.run = run_comparison;
   return entry;
 }

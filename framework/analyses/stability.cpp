@@ -82,10 +82,8 @@ void run_stability(AnalysisRun& run) {
   results.set("mistuning_symmetry", to_string(r.cascade.symmetry));
   results.set("strips", strips_json(r.strips));
   results.set("eigenvalues", eigenvalues_json(r));
-  if (!r.unconverged.empty()) {
-    results.set("unconverged_modes", r.unconverged);
-    run.progress.report("stability: " + r.unconverged);
-  }
+  const std::vector<std::string> unconverged = unconverged_modes(r);
+  record_convergence(run, unconverged);
   if (r.least_stable >= 0) {
     const auto& m = r.modes[r.least_stable];
     results::Json worst = results::Json::object();
@@ -94,8 +92,19 @@ void run_stability(AnalysisRun& run) {
     worst.set("frequency_hz", m.summary.frequency_hz);
     worst.set("ibpa_deg", m.summary.ibpa_deg);
     worst.set("family", to_string(m.summary.family));
+    if (!unconverged.empty()) worst.set("among", "converged modes only");
     results.set("least_stable", std::move(worst));
-    results.set("stable", m.summary.mu_bar <= 0.0);
+  }
+  // An unstable converged mode settles it; otherwise a mode that did not
+  // converge leaves the answer open.
+  if (r.least_stable >= 0 && r.modes[r.least_stable].summary.mu_bar > 0.0) {
+    results.set("stable", false);
+  } else if (r.least_stable >= 0 && unconverged.empty()) {
+    results.set("stable", true);
+  } else {
+    results.set("stable", nullptr);
+    results.set("stable_unknown_because",
+                std::to_string(unconverged.size()) + " mode(s) of interest did not converge");
   }
   write_root_locus(run, r);
   write_participation(run, r);
@@ -111,6 +120,7 @@ AnalysisEntry stability_analysis() {
   entry.definition.parameters = mode_settings_parameters();
   entry.definition.needs_operating_point = true;
   entry.definition.needs_aero = true;
+  entry.definition.check = check_mode_settings;
   entry.run = run_stability;
   return entry;
 }

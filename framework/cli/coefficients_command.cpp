@@ -5,11 +5,13 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
 #include "cli/commands.hpp"
 #include "config/config_document.hpp"
+#include "model/aero_matrices.hpp"
 #include "plots/gnuplot.hpp"
 #include "plugins/plugin_registry.hpp"
 #include "results/json.hpp"
@@ -68,6 +70,39 @@ bool parse_values(Input& input, std::string& error) {
 
 std::string number(double x) { return results::format_number(x); }
 
+// What every aero case must satisfy whatever the plugin (its own domain is
+// checked by AeroModel::check): finite numbers, M >= 0, k > 0, s/c > 0,
+// |stagger| < 90 deg. Returns "" or the option, its value and allowed range.
+std::string physical_range_error(const Input& input) {
+  struct Range {
+    const char* option;
+    double lo, hi;
+    bool lo_open, hi_open;
+    const char* text;
+  };
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  static const Range ranges[] = {{"mach", 0.0, inf, false, true, "[0, inf)"},
+                                 {"reduced-frequency", 0.0, inf, true, true, "(0, inf)"},
+                                 {"gap-chord", 0.0, inf, true, true, "(0, inf)"},
+                                 {"stagger-deg", -90.0, 90.0, true, true, "(-90, 90) deg"},
+                                 {"ibpa-deg", -inf, inf, true, true, "finite numbers"},
+                                 {"pivot", -inf, inf, true, true, "finite numbers"}};
+  for (const Range& r : ranges) {
+    if (std::string(r.option) != input.option) continue;
+    for (double x : input.values) {
+      const bool ok = std::isfinite(x) && (r.lo_open ? x > r.lo : x >= r.lo) &&
+                      (r.hi_open ? x < r.hi : x <= r.hi);
+      if (!ok) {
+        std::ostringstream value;
+        value << x;  // "nan", "inf" as the user wrote them
+        return std::string("--") + input.option + " " + value.str() +
+               " is outside the allowed range " + r.text;
+      }
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 int command_coefficients(const std::vector<std::string>& args, const std::string& command_line) {
@@ -120,6 +155,10 @@ int command_coefficients(const std::vector<std::string>& args, const std::string
       std::cerr << "astromic coefficients: " << error << "\n";
       return kExitUsage;
     }
+    if (const std::string range = physical_range_error(in); !range.empty()) {
+      std::cerr << "astromic coefficients: " << range << "\n";
+      return kExitUsage;
+    }
     if (in.values.size() > 1) {
       if (sweep) {
         std::cerr << "astromic coefficients: sweep one input at a time (--" << sweep->option
@@ -165,14 +204,23 @@ int command_coefficients(const std::vector<std::string>& args, const std::string
     cases[i].ibpa_rad = value(4) * std::numbers::pi / 180.0;
     cases[i].pivot = value(5);
   }
+  // A case outside the plugin's domain is a bad input (exit 2, nothing
+  // computed); a case inside it that fails to evaluate is a failure (exit 1).
+  for (std::size_t i = 0; i < count; ++i) {
+    if (std::string problem = model->check(cases[i]); !problem.empty()) {
+      std::cerr << "astromic coefficients: " << problem;
+      if (sweep) std::cerr << " (at --" << sweep->option << " " << number(sweep->values[i]) << ")";
+      std::cerr << "\n";
+      return kExitUsage;
+    }
+  }
   std::vector<AeroCoefficients> out(count);
   std::vector<std::string> failures(count);
   int failed = 0;
   for (std::size_t i = 0; i < count; ++i) {
     try {
-      if (std::string problem = model->check(cases[i]); !problem.empty())
-        throw DomainError(problem);
       out[i] = model->coefficients(cases[i]);
+      model::require_finite(out[i], record->descriptor.name, cases[i]);
     } catch (const std::exception& e) {
       failures[i] = e.what();
       ++failed;

@@ -92,10 +92,20 @@ void apply_override(toml::table& root, const std::string& assignment, IssueList&
   try {
     parsed = toml::parse("value = " + text, "--set " + assignment);
   } catch (const toml::parse_error&) {
-    // A bare word such as smith_subsonic is meant as a string.
-    toml::table fallback;
-    fallback.insert("value", text);
-    parsed = std::move(fallback);
+    // A bare word such as smith_subsonic is meant as a string; parsed as one
+    // so that its errors point at this --set argument.
+    std::string quoted = "\"";
+    for (const char c : text) {
+      if (c == '"' || c == '\\') quoted += '\\';
+      quoted += c;
+    }
+    try {
+      parsed = toml::parse("value = " + quoted + "\"", "--set " + assignment);
+    } catch (const toml::parse_error&) {
+      toml::table fallback;
+      fallback.insert("value", text);
+      parsed = std::move(fallback);
+    }
   }
   toml::table* table = &root;
   std::size_t start = 0;

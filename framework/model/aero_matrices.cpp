@@ -3,6 +3,7 @@
 #include <astromic/errors.hpp>
 #include <cmath>
 #include <numbers>
+#include <sstream>
 #include <thread>
 
 namespace astromic::model {
@@ -45,9 +46,29 @@ AeroCoefficients AeroMatrixBuilder::coefficients(AeroRegime regime, const AeroCa
   }
   if (std::string problem = model->check(c); !problem.empty()) throw DomainError(problem);
   AeroCoefficients result = model->coefficients(c);
+  require_finite(
+      result, regime == AeroRegime::subsonic ? models_.subsonic_name : models_.supersonic_name, c);
   std::lock_guard lock(mutex_);
   cache_.emplace(key, result);
   return result;
+}
+
+void require_finite(const AeroCoefficients& coefficients, const std::string& plugin,
+                    const AeroCase& aero_case) {
+  const std::pair<const char*, std::complex<double>> values[] = {{"l_hh", coefficients.l_hh},
+                                                                 {"l_ha", coefficients.l_ha},
+                                                                 {"l_ah", coefficients.l_ah},
+                                                                 {"l_aa", coefficients.l_aa}};
+  for (const auto& [name, z] : values) {
+    if (std::isfinite(z.real()) && std::isfinite(z.imag())) continue;
+    std::ostringstream os;
+    os.precision(10);
+    os << "aero plugin '" << plugin << "' returned " << name << " = " << z << " for the case M "
+       << aero_case.mach << ", k " << aero_case.reduced_frequency << ", s/c " << aero_case.gap_chord
+       << ", stagger " << aero_case.stagger_rad * 180.0 / std::numbers::pi << " deg, IBPA "
+       << aero_case.ibpa_rad * 180.0 / std::numbers::pi << " deg, pivot " << aero_case.pivot;
+    throw DomainError(os.str());
+  }
 }
 
 double AeroMatrixBuilder::resonance_margin_along(const BladeMatrices& blade,

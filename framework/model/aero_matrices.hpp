@@ -54,6 +54,11 @@ struct StripAeroReport {
   std::vector<double> resonance_margin_by_phase;
 };
 
+/// Throws DomainError naming `plugin` and the case when a coefficient it
+/// returned is NaN or infinite (a plugin's NaN must never reach a matrix).
+void require_finite(const AeroCoefficients& coefficients, const std::string& plugin,
+                    const AeroCase& aero_case);
+
 class AeroMatrixBuilder {
  public:
   AeroMatrixBuilder(AeroModels models, int threads);

@@ -19,7 +19,7 @@ std::vector<CascadeEigenpair> solve_cascade(const Study& study, const AssembledC
                                             const std::vector<double>* strip_omega_rad_s) {
   CascadeProblem problem = make_problem(study, cascade, op, omega0_rad_s, omega_aero_rad_s, report,
                                         phases, accuracy, strip_omega_rad_s);
-  std::vector<CascadeEigenpair> pairs = study.solver->solve(problem);
+  std::vector<CascadeEigenpair> pairs = solve_checked(study, problem);
   if (problem_out) *problem_out = std::move(problem);
   return pairs;
 }

@@ -1,6 +1,7 @@
 #include "model/study.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <numbers>
 #include <set>
@@ -273,7 +274,9 @@ Study build_study(config::ConfigDocument doc, const StudyOptions& options,
       for (const auto& p : top_values.get_string_array("plugin_paths")) {
         const fs::path path =
             fs::path(p).is_absolute() ? fs::path(p) : study.doc.file().parent_path() / p;
-        config_paths.push_back(fs::weakly_canonical(path).string());
+        std::error_code ec;  // a symlink loop: searched as written, skipped with a warning
+        const fs::path canonical = fs::weakly_canonical(path, ec);
+        config_paths.push_back(ec ? path.lexically_normal().string() : canonical.string());
       }
     }
     plugins::PluginRegistry scanned = plugins::make_registry(config_paths);
@@ -295,6 +298,19 @@ Study build_study(config::ConfigDocument doc, const StudyOptions& options,
     }
   }
 
+  // A section replaced by a value (`operating_point = 5`, `--set solver=x`)
+  // would otherwise be skipped as reserved and run on defaults.
+  std::vector<std::string> tables = sections;
+  tables.push_back("aero.subsonic");
+  tables.push_back("aero.supersonic");
+  for (const auto& name : tables) {
+    const toml::node* node = study.doc.find(name);
+    if (node && !node->is_table()) {
+      issues.add(config::location_of(*node), name,
+                 "expected a table (the [" + name + "] section), got a value");
+    }
+  }
+
   const bool needs_op = analysis != analyses.end() && analysis->needs_operating_point;
   const bool needs_aero = analysis != analyses.end() && analysis->needs_aero;
   if (study.doc.find("operating_point") || needs_op) {
@@ -309,6 +325,12 @@ Study build_study(config::ConfigDocument doc, const StudyOptions& options,
       point.rotor_speed_rad_s = op.get_real("rotor_speed_rad_s");
     } else if (op.has("rotor_speed_rpm")) {
       point.rotor_speed_rad_s = op.get_real("rotor_speed_rpm") * 2.0 * std::numbers::pi / 60.0;
+    } else if (needs_op && !study.doc.find("operating_point.rotor_speed_rad_s") &&
+               !study.doc.find("operating_point.rotor_speed_rpm")) {
+      // Not a default of 0: a rotor at rest is rarely what was meant.
+      issues.add(study.doc.location("operating_point"), "operating_point.rotor_speed_rad_s",
+                 "missing required key: analysis '" + study.analysis +
+                     "' needs the rotor speed (rotor_speed_rad_s or rotor_speed_rpm)");
     }
     if (op.has("axial_mach")) point.axial_mach = op.get_real("axial_mach");
     if (op.has("speed_of_sound_m_s")) point.speed_of_sound_m_s = op.get_real("speed_of_sound_m_s");
@@ -327,6 +349,10 @@ Study build_study(config::ConfigDocument doc, const StudyOptions& options,
     if (study.doc.find("aero.supersonic")) {
       select_plugin(study, "aero.supersonic", PluginKind::aero_model, "", issues);
     }
+  }
+  if (analysis != analyses.end() && analysis->check) {
+    SectionCheck check(study, analysis->name, issues);
+    analysis->check(check);
   }
   issues.throw_if_any();
 
@@ -377,6 +403,13 @@ Study build_study(config::ConfigDocument doc, const StudyOptions& options,
       }
     } catch (const ParameterError& e) {
       issues.add(study.doc.location("mistuning." + e.key()), "mistuning." + e.key(), e.what());
+    } catch (const DomainError& e) {
+      // The pattern cannot serve this blade row (an odd blade count for
+      // alternate mistuning, a random draw <= 0): a config error, found now.
+      issues.add(study.doc.location("mistuning"), "mistuning",
+                 std::string(e.what()) + " (blade_count " +
+                     std::to_string(study.structure->geometry().blade_count) +
+                     " from [structure])");
     }
   }
   issues.throw_if_any();
@@ -428,6 +461,105 @@ std::string Study::resolved_toml() const {
   return out.str();
 }
 
+SectionCheck::SectionCheck(const Study& study, std::string section, config::IssueList& issues)
+    : study_(study), section_(std::move(section)), issues_(issues) {}
+
+const ParameterSet& SectionCheck::values() const { return study_.analysis_parameters; }
+
+bool SectionCheck::given(const std::string& key) const {
+  return study_.doc.find(section_ + "." + key) != nullptr;
+}
+
+void SectionCheck::error(const std::string& key, const std::string& message) {
+  const std::string full = key.empty() ? section_ : section_ + "." + key;
+  issues_.add(study_.doc.location(full), full, message);
+}
+
+std::string plugin_name(const Study& study, const std::string& section) {
+  for (const PluginUse& use : study.uses) {
+    if (use.section == section) return use.record->descriptor.name;
+  }
+  return "?";
+}
+
+namespace {
+
+template <class Matrix>
+bool all_finite(const Matrix& m) {
+  return m.allFinite();
+}
+
+std::string describe_point(const OperatingPoint& op) {
+  std::ostringstream os;
+  os.precision(10);
+  os << "rotor speed " << op.rotor_speed_rad_s << " rad/s, axial Mach " << op.axial_mach;
+  return os.str();
+}
+
+// A mistuning plugin's scales must be finite and positive, its damping
+// ratios finite and non-negative.
+void check_modifications(const Study& study, const std::vector<BladeModification>& mods) {
+  for (std::size_t b = 0; b < mods.size(); ++b) {
+    auto refuse = [&](const std::string& what, const std::string& name, double value) {
+      std::ostringstream os;
+      os << "mistuning plugin '" << plugin_name(study, "mistuning") << "' gave blade " << b << " "
+         << what << " '" << name << "' = " << value;
+      throw DomainError(os.str());
+    };
+    for (const auto& [name, scale] : mods[b].property_scale)
+      if (!std::isfinite(scale) || scale <= 0.0) refuse("property scale", name, scale);
+    for (const auto& [name, scale] : mods[b].frequency_scale)
+      if (!std::isfinite(scale) || scale <= 0.0) refuse("frequency scale", name, scale);
+    for (const auto& [name, zeta] : mods[b].damping_ratio)
+      if (!std::isfinite(zeta) || zeta < 0.0) refuse("damping ratio", name, zeta);
+  }
+}
+
+}  // namespace
+
+BladeMatrices assemble_blade(const Study& study, const OperatingPoint& op,
+                             const BladeModification& mod) {
+  BladeMatrices blade = study.structure->assemble(op, mod);
+  std::string bad;
+  if (!all_finite(blade.mass)) bad = "mass matrix";
+  if (bad.empty() && !all_finite(blade.stiffness)) bad = "stiffness matrix";
+  for (int f = 0; f < 3 && bad.empty(); ++f) {
+    if (!all_finite(blade.family_mass[f])) bad = "family mass matrix";
+  }
+  for (std::size_t j = 0; j < blade.strips.size() && bad.empty(); ++j) {
+    const StripStation& s = blade.strips[j];
+    if (!std::isfinite(s.radius_m) || !std::isfinite(s.semichord_m) || !std::isfinite(s.weight_m) ||
+        !std::isfinite(s.stagger_rad) || !std::isfinite(s.gap_chord) || !std::isfinite(s.pivot) ||
+        !all_finite(s.plunge_m) || !all_finite(s.pitch_rad)) {
+      bad = "strip " + std::to_string(j) + " data";
+    }
+  }
+  if (!bad.empty()) {
+    throw DomainError("structural plugin '" + plugin_name(study, "structure") +
+                      "' returned NaN or "
+                      "infinity in its " +
+                      bad + " at " + describe_point(op));
+  }
+  return blade;
+}
+
+std::vector<CascadeEigenpair> solve_checked(const Study& study, const CascadeProblem& problem) {
+  std::vector<CascadeEigenpair> pairs = study.solver->solve(problem);
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const auto& p = pairs[i];
+    if (!std::isfinite(p.gamma.real()) || !std::isfinite(p.gamma.imag()) ||
+        !all_finite(p.wave_coordinates) || !all_finite(p.blade_coordinates)) {
+      std::ostringstream os;
+      os << "solver plugin '" << plugin_name(study, "solver") << "' returned NaN or infinity in "
+         << "eigenpair " << i + 1 << " of " << pairs.size() << " (gamma = " << p.gamma << ", "
+         << problem.blade_count << " blades, omega0 " << problem.reference_frequency_rad_s
+         << " rad/s)";
+      throw DomainError(os.str());
+    }
+  }
+  return pairs;
+}
+
 AssembledCascade assemble_cascade(const Study& study, const OperatingPoint& op) {
   const int n = study.structure->geometry().blade_count;
   AssembledCascade cascade;
@@ -437,6 +569,7 @@ AssembledCascade assemble_cascade(const Study& study, const OperatingPoint& op) 
     throw DomainError("mistuning pattern returned " + std::to_string(mods.size()) +
                       " blades, the structure has " + std::to_string(n));
   }
+  check_modifications(study, mods);
   cascade.symmetry = study.mistuning ? study.mistuning->symmetry() : MistuningSymmetry::tuned;
   // Identical modifications give identical blades: assemble each once.
   auto same = [](const BladeModification& a, const BladeModification& b) {
@@ -454,7 +587,7 @@ AssembledCascade assemble_cascade(const Study& study, const OperatingPoint& op) 
     }
     if (first_with[s] < 0) {
       first_with[s] = s;
-      cascade.blades[s] = study.structure->assemble(op, mods[s]);
+      cascade.blades[s] = assemble_blade(study, op, mods[s]);
     } else {
       cascade.blades[s] = cascade.blades[first_with[s]];
     }
@@ -480,8 +613,7 @@ CascadeProblem make_problem(const Study& study, const AssembledCascade& cascade,
     // Mistuning changes stiffness or mass, not the mode-shape kinematics of
     // the strips: blade 0's strips stand for every blade.
     problem.aero = study.aero->build(cascade.blades.front(), op, problem.blade_count,
-                                     omega_aero_rad_s, report, phases, accuracy,
-                                     strip_omega_rad_s);
+                                     omega_aero_rad_s, report, phases, accuracy, strip_omega_rad_s);
   } else {
     problem.aero.assign(problem.blade_count, Eigen::MatrixXcd::Zero(dofs, dofs));
   }

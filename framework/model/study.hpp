@@ -23,6 +23,13 @@ struct PluginUse {
 };
 
 struct Study;
+class SectionCheck;
+
+/// The checks of an analysis section that its parameter table cannot state:
+/// rules between keys (start < stop, one of two spellings), lengths, and
+/// references to plugins. Run while the Study is built, so `check` refuses
+/// exactly what `run` would.
+using AnalysisCheck = void (*)(SectionCheck& check);
 
 /// An analysis: its parameters (the `[<name>]` section) and what it needs.
 struct AnalysisDefinition {
@@ -31,6 +38,7 @@ struct AnalysisDefinition {
   std::vector<ParameterSpec> parameters;
   bool needs_operating_point = false;
   bool needs_aero = false;
+  AnalysisCheck check = nullptr;
 };
 
 struct Study {
@@ -53,6 +61,29 @@ struct Study {
   std::string resolved_toml() const;
 };
 
+/// What an AnalysisCheck sees: the study as far as it is built (registry,
+/// plugin selections, the section's values with defaults) and a way to
+/// report an issue at a key of the section with its file:line:column.
+class SectionCheck {
+ public:
+  SectionCheck(const Study& study, std::string section, config::IssueList& issues);
+  const Study& study() const { return study_; }
+  const ParameterSet& values() const;
+  /// The key has a valid value (given or default); false after a type or
+  /// range error already reported for it.
+  bool has(const std::string& key) const { return values().has(key); }
+  /// The key is written in the config (or --set), not a default.
+  bool given(const std::string& key) const;
+  /// An issue at `key` of this section ("" = the section itself).
+  void error(const std::string& key, const std::string& message);
+  const std::string& section() const { return section_; }
+
+ private:
+  const Study& study_;
+  std::string section_;
+  config::IssueList& issues_;
+};
+
 struct StudyOptions {
   std::vector<std::string> overrides;        ///< --set key=value
   bool scan_plugin_directories = true;       ///< false: built-ins only (tests)
@@ -71,6 +102,16 @@ Study load_study_text(const std::string& text, const std::string& name, const St
 std::vector<ParameterSpec> top_level_parameters();
 std::vector<ParameterSpec> operating_point_parameters();
 std::vector<ParameterSpec> aero_parameters();
+
+/// study.structure->assemble, refused (DomainError naming the plugin and
+/// the case) when a matrix holds NaN or infinity.
+BladeMatrices assemble_blade(const Study& study, const OperatingPoint& op,
+                             const BladeModification& mod);
+/// study.solver->solve, refused (DomainError naming the solver) when an
+/// eigenvalue or eigenvector holds NaN or infinity.
+std::vector<CascadeEigenpair> solve_checked(const Study& study, const CascadeProblem& problem);
+/// The name of the plugin of `section` ("structure", "solver", ...), or "?".
+std::string plugin_name(const Study& study, const std::string& section);
 
 /// Blades of the cascade at an operating point, mistuning applied; blades
 /// with identical modifications are assembled once.

@@ -6,7 +6,10 @@
 #include <boost/dll/shared_library.hpp>
 #include <cstdlib>
 #include <cstring>
+#include <iostream>
+#include <mutex>
 
+#include "plugins/plugin_probe.hpp"
 #include "results/sha256.hpp"
 
 namespace astromic::plugins {
@@ -51,69 +54,130 @@ void PluginRegistry::add_builtin(const PluginEntry& entry) {
   records_.push_back(std::move(record));
 }
 
-std::string PluginRegistry::load_library(const fs::path& file) {
-  const std::string reason = [&]() -> std::string {
-    // Inspect the exports without running any of the library's code.
-    try {
-      boost::dll::library_info info(file);
-      const auto symbols = info.symbols();
-      for (const char* needed : {"astromic_plugin_abi", "astromic_plugin_entry"}) {
-        if (std::find(symbols.begin(), symbols.end(), needed) == symbols.end()) {
-          return std::string("not an astromic plugin: it exports no '") + needed +
-                 "' (use ASTROMIC_EXPORT_PLUGIN)";
-        }
+namespace {
+
+// The exports, read from the file without running any of its code.
+std::string check_exports(const fs::path& file) {
+  try {
+    boost::dll::library_info info(file);
+    const auto symbols = info.symbols();
+    for (const char* needed : {"astromic_plugin_abi", "astromic_plugin_entry"}) {
+      if (std::find(symbols.begin(), symbols.end(), needed) == symbols.end()) {
+        return std::string("not an astromic plugin: it exports no '") + needed +
+               "' (use ASTROMIC_EXPORT_PLUGIN)";
       }
-    } catch (const std::exception& e) {
-      return std::string("not a readable shared library: ") + e.what();
     }
-    auto library = std::make_shared<boost::dll::shared_library>();
-    try {
-      library->load(file.string(),
-                    boost::dll::load_mode::rtld_local | boost::dll::load_mode::rtld_now);
-    } catch (const std::exception& e) {
-      return std::string("cannot be loaded: ") + e.what();
+  } catch (const std::exception& e) {
+    return std::string("not a readable shared library: ") + e.what();
+  }
+  return "";
+}
+
+std::string canonical_or_given(const fs::path& file) {
+  std::error_code ec;
+  const fs::path canonical = fs::weakly_canonical(file, ec);
+  return ec ? file.string() : canonical.string();
+}
+
+std::mutex& load_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+}  // namespace
+
+void PluginRegistry::probe_and_add(const std::vector<fs::path>& files) {
+  std::vector<fs::path> candidates;
+  for (const auto& file : files) {
+    if (std::string reason = check_exports(file); !reason.empty()) {
+      rejected_.push_back({file.string(), reason});
+    } else {
+      candidates.push_back(file);
     }
-    const auto& abi = library->get<const PluginAbi>("astromic_plugin_abi");
-    if (std::string diff = compare_abi(abi, current_abi()); !diff.empty()) {
-      return "ABI mismatch: " + diff;
+  }
+  for (ProbeResult& probe : probe_libraries(candidates, probe_timeout_)) {
+    std::string reason = probe.reason;
+    if (reason.empty()) {
+      if (const PluginRecord* existing = find(probe.descriptor.name)) {
+        reason = "plugin '" + probe.descriptor.name + "' is already provided by " + existing->file;
+      }
     }
-    const PluginEntry* entry = nullptr;
-    try {
-      entry = library->get<const PluginEntry*()>("astromic_plugin_entry")();
-    } catch (const std::exception& e) {
-      return std::string("its entry function threw: ") + e.what();
-    } catch (...) {
-      return "its entry function threw a non-standard exception";
-    }
-    if (!entry || !entry->create || entry->descriptor.name.empty()) {
-      return "its entry has no name or no factory";
-    }
-    if (const PluginRecord* existing = find(entry->descriptor.name)) {
-      return "plugin '" + entry->descriptor.name + "' is already provided by " + existing->file;
+    if (!reason.empty()) {
+      rejected_.push_back({probe.file.string(), reason});
+      if (probe.hostile)
+        warnings_.push_back("plugin library " + probe.file.string() + ": " + reason);
+      continue;
     }
     auto record = std::make_unique<PluginRecord>();
-    record->descriptor = entry->descriptor;
-    record->create = entry->create;
-    record->file = fs::weakly_canonical(file).string();
-    record->sha256 = results::sha256_file(file);
-    record->library = std::move(library);
+    record->descriptor = std::move(probe.descriptor);
+    record->file = canonical_or_given(probe.file);
+    record->sha256 = results::sha256_file(probe.file);
     records_.push_back(std::move(record));
-    return "";
-  }();
-  if (!reason.empty()) rejected_.push_back({file.string(), reason});
-  return reason;
+  }
+}
+
+std::string PluginRegistry::load_library(const fs::path& file) {
+  const std::size_t before = rejected_.size();
+  probe_and_add({file});
+  return rejected_.size() > before ? rejected_.back().reason : std::string();
+}
+
+// Only now does the library's code run in this process: its child ran the
+// same steps, so a failure here means the library behaves differently the
+// second time.
+void PluginRegistry::load_into_process(const PluginRecord& record) const {
+  std::lock_guard lock(load_mutex());
+  if (record.create) return;
+  const std::string where = "plugin '" + record.descriptor.name + "' (" + record.file + ")";
+  auto library = std::make_shared<boost::dll::shared_library>();
+  try {
+    library->load(record.file, boost::dll::load_mode::rtld_local | boost::dll::load_mode::rtld_now);
+  } catch (const std::exception& e) {
+    throw PluginError(where + " cannot be loaded: " + e.what());
+  }
+  const auto& abi = library->get<const PluginAbi>("astromic_plugin_abi");
+  if (std::string diff = compare_abi(abi, current_abi()); !diff.empty()) {
+    throw PluginError(where + ": ABI mismatch: " + diff);
+  }
+  const PluginEntry* entry = nullptr;
+  try {
+    entry = library->get<const PluginEntry*()>("astromic_plugin_entry")();
+  } catch (...) {
+    throw PluginError(where + ": its entry function threw");
+  }
+  if (!entry || !entry->create || entry->descriptor.name != record.descriptor.name ||
+      entry->descriptor.kind != record.descriptor.kind) {
+    throw PluginError(where + ": its entry differs from what it declared when listed");
+  }
+  record.library = std::move(library);
+  record.create = entry->create;
 }
 
 void PluginRegistry::scan_directory(const fs::path& dir) {
   searched_.push_back(dir.string());
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return;
-  std::vector<fs::path> files;
-  for (const auto& item : fs::directory_iterator(dir, ec)) {
-    if (item.is_regular_file() && item.path().extension() == ".so") files.push_back(item.path());
+  if (!fs::is_directory(dir, ec)) {
+    // A folder that does not exist is normal (the install's, in a build).
+    if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory)
+      warnings_.push_back("plugin folder " + dir.string() + ": " + ec.message() + "; skipped");
+    return;
   }
+  std::vector<fs::path> files;
+  fs::directory_iterator it(dir, ec);
+  for (; !ec && it != fs::directory_iterator(); it.increment(ec)) {
+    std::error_code entry_ec;
+    const bool regular = it->is_regular_file(entry_ec);
+    if (entry_ec) {
+      // E.g. a symlink loop: that entry only, never the whole command.
+      warnings_.push_back("plugin folder entry " + it->path().string() + ": " + entry_ec.message() +
+                          "; skipped");
+      continue;
+    }
+    if (regular && it->path().extension() == ".so") files.push_back(it->path());
+  }
+  if (ec) warnings_.push_back("plugin folder " + dir.string() + ": " + ec.message());
   std::sort(files.begin(), files.end());  // deterministic precedence
-  for (const auto& file : files) load_library(file);
+  probe_and_add(files);
 }
 
 std::vector<const PluginRecord*> PluginRegistry::list(std::optional<PluginKind> kind) const {
@@ -161,6 +225,7 @@ const PluginRecord& PluginRegistry::require(const std::string& name, PluginKind 
 
 std::shared_ptr<Plugin> PluginRegistry::create(const PluginRecord& record,
                                                const ParameterSet& parameters) const {
+  if (!record.create) load_into_process(record);
   Plugin* raw = nullptr;
   try {
     raw = record.create(parameters);
@@ -201,8 +266,8 @@ std::vector<fs::path> plugin_search_path(const std::vector<std::string>& config_
     }
   }
   const fs::path exe_dir = boost::dll::program_location().parent_path().string();
-  dirs.push_back(fs::weakly_canonical(exe_dir / ".." / "plugins"));
-  dirs.push_back(fs::weakly_canonical(exe_dir / ".." / "lib" / "astromic" / "plugins"));
+  dirs.push_back(canonical_or_given(exe_dir / ".." / "plugins"));
+  dirs.push_back(canonical_or_given(exe_dir / ".." / "lib" / "astromic" / "plugins"));
   return dirs;
 }
 
@@ -214,6 +279,7 @@ PluginRegistry make_registry(const std::vector<std::string>& config_paths) {
     seen.push_back(dir);
     registry.scan_directory(dir);
   }
+  for (const auto& line : registry.warnings()) std::cerr << "astromic: warning: " << line << "\n";
   return registry;
 }
 

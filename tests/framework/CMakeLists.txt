@@ -1,20 +1,32 @@
 # Framework tests: configs, plugin loading, results, CLI behaviour.
 set(BAD_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/bad_plugins)
-foreach(bad missing_entry abi_mismatch wrong_kind throwing_factory)
+foreach(bad missing_entry abi_mismatch wrong_kind throwing_factory nan_aero)
   add_library(bad_${bad} MODULE bad_plugins/${bad}.cpp)
   target_link_libraries(bad_${bad} PRIVATE astromic::sdk)
   set_target_properties(bad_${bad} PROPERTIES PREFIX "" OUTPUT_NAME ${bad}
     CXX_VISIBILITY_PRESET hidden LIBRARY_OUTPUT_DIRECTORY ${BAD_PLUGIN_DIR})
   list(APPEND BAD_PLUGIN_TARGETS bad_${bad})
 endforeach()
+# Plugins whose code crashes, exits or hangs as soon as it is loaded: in a
+# folder of their own, so that only the tests meant for them wait for them.
+set(HOSTILE_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/hostile_plugins)
+foreach(bad crash_in_init exit_in_init hang_in_init)
+  add_library(bad_${bad} MODULE bad_plugins/${bad}.cpp)
+  target_link_libraries(bad_${bad} PRIVATE astromic::sdk)
+  set_target_properties(bad_${bad} PROPERTIES PREFIX "" OUTPUT_NAME ${bad}
+    CXX_VISIBILITY_PRESET hidden LIBRARY_OUTPUT_DIRECTORY ${HOSTILE_PLUGIN_DIR})
+  list(APPEND BAD_PLUGIN_TARGETS bad_${bad})
+endforeach()
 
 add_executable(test_framework
   test_config.cpp test_loader.cpp test_cli.cpp test_results.cpp test_assembly.cpp
-  test_mistuning_stability.cpp)
+  test_mistuning_stability.cpp test_honest_results.cpp test_plugin_isolation.cpp
+  test_early_checks.cpp)
 target_link_libraries(test_framework PRIVATE astromic_builtins GTest::gtest_main)
 target_compile_definitions(test_framework PRIVATE
   ASTROMIC_CLI="$<TARGET_FILE:astromic>"
   ASTROMIC_BAD_PLUGIN_DIR="${BAD_PLUGIN_DIR}"
+  ASTROMIC_HOSTILE_PLUGIN_DIR="${HOSTILE_PLUGIN_DIR}"
   ASTROMIC_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   ASTROMIC_TEST_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/configs")
 add_dependencies(test_framework astromic ${BAD_PLUGIN_TARGETS} astromic_plugins)

@@ -6,6 +6,7 @@ add_library(astromic_framework STATIC
   config/config_document.cpp
   config/input_file.cpp
   plugins/plugin_registry.cpp
+  plugins/plugin_probe.cpp
   model/strip_flow.cpp
   model/aero_matrices.cpp
   model/study.cpp
@@ -21,6 +22,7 @@ add_library(astromic_framework STATIC
   analyses/stability.cpp
   analyses/flutter_boundary.cpp
   analyses/section_comparison.cpp
+  analyses/flutter_boundary_checks.cpp
   analyses/run_study.cpp)
 target_include_directories(astromic_framework PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)

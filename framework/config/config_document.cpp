@@ -372,8 +372,9 @@ ParameterSet validate_section(const ConfigDocument& doc, const std::string& sect
                                    [&](const ParameterSpec& s) { return s.name == leaf.name; });
     if (spec == specs.end()) {
       const std::string hint = did_you_mean(leaf.name, names);
+      // A key set by --set has no source of its own; its value has.
       issues.add(
-          leaf.key_where, qualified(leaf.name),
+          leaf.key_where.line > 0 ? leaf.key_where : leaf.where, qualified(leaf.name),
           "unknown key" + (hint.empty() ? std::string() : " (did you mean '" + hint + "'?)"));
       continue;
     }

@@ -159,6 +159,8 @@ std::vector<EarlyCase> early_cases() {
   }
   cases.push_back({"operating_point_set_scalar", base_config(), "--set operating_point=5",
                    "--set operating_point=5:", "operating_point", "expected a table"});
+  cases.push_back({"set_unknown_bare_word", base_config(), "--set stability.colour=red",
+                   "--set stability.colour=red:", "stability.colour", "unknown key"});
   {
     // The beam compared with itself, through --set: located at the --set.
     const std::string config = read_text(fs::path(ASTROMIC_SOURCE_DIR) / "configs" / "nasa_fan" /

@@ -492,6 +492,8 @@ results::Json strips_json(const std::vector<model::StripAeroReport>& strips) {
     j.set("stagger_deg", s.stagger_deg);
     j.set("theory", s.theory);
     j.set("transonic_rule", s.rule);
+    j.set("supersonic_weight", s.supersonic_weight);
+    if (s.supersonic_weight > 0.0) j.set("supersonic_mach_used", s.supersonic_mach_used);
     j.set("worst_status", s.worst_status);
     j.set("min_resonance_margin", s.min_resonance_margin);
     list.push(std::move(j));

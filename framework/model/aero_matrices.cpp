@@ -1,11 +1,29 @@
 #include "model/aero_matrices.hpp"
 
+#include <algorithm>
 #include <astromic/errors.hpp>
 #include <cmath>
 #include <numbers>
 #include <thread>
 
 namespace astromic::model {
+
+AeroCoefficients blend_coefficients(const AeroCoefficients& a, const AeroCoefficients& b,
+                                    double w) {
+  AeroCoefficients out;
+  const double v = 1.0 - w;
+  out.l_hh = v * a.l_hh + w * b.l_hh;
+  out.l_ha = v * a.l_ha + w * b.l_ha;
+  out.l_ah = v * a.l_ah + w * b.l_ah;
+  out.l_aa = v * a.l_aa + w * b.l_aa;
+  out.error_estimate = v * a.error_estimate + w * b.error_estimate;
+  out.status = static_cast<int>(a.status) >= static_cast<int>(b.status) ? a.status : b.status;
+  out.resonance_margin = std::min(a.resonance_margin, b.resonance_margin);
+  if (!a.message.empty()) out.message = "subsonic part: " + a.message;
+  if (!b.message.empty())
+    out.message += (out.message.empty() ? "" : "; ") + std::string("supersonic part: ") + b.message;
+  return out;
+}
 
 AeroMatrixBuilder::AeroMatrixBuilder(AeroModels models, int threads)
     : models_(std::move(models)), threads_(std::max(1, threads)) {}
@@ -50,6 +68,16 @@ AeroCoefficients AeroMatrixBuilder::coefficients(AeroRegime regime, const AeroCa
   return result;
 }
 
+AeroCoefficients AeroMatrixBuilder::strip_coefficients(const TheoryChoice& theory, AeroCase c,
+                                                       Accuracy accuracy) const {
+  c.mach = theory.mach_used;
+  const AeroCoefficients first = coefficients(theory.regime, c, accuracy);
+  if (!theory.blended()) return first;
+  c.mach = theory.supersonic_mach;
+  return blend_coefficients(first, coefficients(AeroRegime::supersonic, c, accuracy),
+                            theory.supersonic_weight);
+}
+
 double AeroMatrixBuilder::resonance_margin_along(const BladeMatrices& blade,
                                                  const OperatingPoint& op, int blade_count,
                                                  const std::vector<int>& phases,
@@ -73,11 +101,19 @@ double AeroMatrixBuilder::resonance_margin_along(const BladeMatrices& blade,
     const StripFlow flow = strip_flow(s, op);
     if (!(flow.chordwise_velocity_m_s > 0.0)) continue;
     const TheoryChoice theory = choose_theory(flow.chordwise_mach, models_.rule);
+    // A blended strip is as close to a resonance as the nearer of its two theories.
+    struct Part {
+      const AeroModel* model;
+      double mach;
+    };
+    std::vector<Part> parts;
     const AeroModel* model =
         theory.regime == AeroRegime::subsonic ? models_.subsonic.get() : models_.supersonic.get();
-    if (!model) continue;
+    if (model) parts.push_back({model, theory.mach_used});
+    if (theory.blended() && models_.supersonic)
+      parts.push_back({models_.supersonic.get(), theory.supersonic_mach});
+    if (parts.empty()) continue;
     AeroCase c;
-    c.mach = theory.mach_used;
     c.gap_chord = s.gap_chord;
     c.stagger_rad = s.stagger_rad;
     c.pivot = s.pivot;
@@ -86,7 +122,10 @@ double AeroMatrixBuilder::resonance_margin_along(const BladeMatrices& blade,
       double here = 1e300;
       for (int r : phases) {
         c.ibpa_rad = 2.0 * std::numbers::pi * r / blade_count;
-        here = std::min(here, model->resonance_margin(c));
+        for (const Part& part : parts) {
+          c.mach = part.mach;
+          here = std::min(here, part.model->resonance_margin(c));
+        }
       }
       margin = std::min(margin, here);
       if (by_strip) (*by_strip)[j] = std::min((*by_strip)[j], here);
@@ -142,13 +181,12 @@ std::vector<Eigen::MatrixXcd> AeroMatrixBuilder::build(
         const int r = phase_list[idx % phase_count];
         const StripStation& s = blade.strips[j];
         AeroCase c;
-        c.mach = setup[j].theory.mach_used;
         c.reduced_frequency = setup[j].k;
         c.gap_chord = s.gap_chord;
         c.stagger_rad = s.stagger_rad;
         c.ibpa_rad = 2.0 * std::numbers::pi * r / blade_count;
         c.pivot = s.pivot;
-        coefficients_table[idx] = coefficients(setup[j].theory.regime, c, accuracy);
+        coefficients_table[idx] = strip_coefficients(setup[j].theory, c, accuracy);
       }
     } catch (...) {
       error = std::current_exception();
@@ -203,7 +241,10 @@ std::vector<Eigen::MatrixXcd> AeroMatrixBuilder::build(
       line.stagger_deg = s.stagger_rad * 180.0 / std::numbers::pi;
       line.theory = setup[j].theory.regime == AeroRegime::subsonic ? models_.subsonic_name
                                                                    : models_.supersonic_name;
+      if (setup[j].theory.blended()) line.theory += " + " + models_.supersonic_name;
       line.rule = setup[j].theory.rule;
+      line.supersonic_weight = setup[j].theory.supersonic_weight;
+      line.supersonic_mach_used = setup[j].theory.supersonic_mach;
       AeroStatus worst = AeroStatus::ok;
       double margin = 1e300;
       line.resonance_margin_by_phase.assign(static_cast<std::size_t>(blade_count), 1e300);

@@ -46,13 +46,23 @@ struct StripAeroReport {
   double reduced_frequency = 0.0;
   double gap_chord = 0.0;
   double stagger_deg = 0.0;
-  std::string theory;
+  std::string theory;  ///< plugin name; blended: "subsonic + supersonic" plugin names
   std::string rule;
+  /// Blend rule inside its band: weight of the supersonic theory (evaluated
+  /// at supersonic_mach_used; the subsonic one, weight 1 - w, at mach_used).
+  /// 0 for a strip with a single theory.
+  double supersonic_weight = 0.0;
+  double supersonic_mach_used = 0.0;
   std::string worst_status;  ///< over all phase angles
   double min_resonance_margin = 0.0;
   /// Per phase index r (1e300 for phases not computed).
   std::vector<double> resonance_margin_by_phase;
 };
+
+/// (1 - w) a + w b for the four coefficients and for the error estimate
+/// (a bound on the error of the combination); the worse status, the smaller
+/// resonance margin and both messages, so a resonance of either theory shows.
+AeroCoefficients blend_coefficients(const AeroCoefficients& a, const AeroCoefficients& b, double w);
 
 class AeroMatrixBuilder {
  public:
@@ -85,6 +95,14 @@ class AeroMatrixBuilder {
   /// Coefficients of one case through the cache (thread-safe).
   AeroCoefficients coefficients(AeroRegime regime, const AeroCase& c,
                                 Accuracy accuracy = Accuracy::exact) const;
+
+  /// Coefficients of a strip as `theory` says: c.mach is replaced by the
+  /// Mach number(s) the theory is evaluated at, and a blended theory
+  /// combines its two (cached) pure-theory values (see blend_coefficients).
+  AeroCoefficients strip_coefficients(const TheoryChoice& theory, AeroCase c,
+                                      Accuracy accuracy = Accuracy::exact) const;
+
+  const TransonicRule& rule() const { return models_.rule; }
 
   std::size_t cache_size() const;
   std::size_t cache_hits() const { return hits_; }

@@ -30,13 +30,43 @@ double tip_relative_mach(const OperatingPoint& op, double tip_radius_m) {
          op.speed_of_sound_m_s;
 }
 
+const char* to_string(TransonicTreatment treatment) {
+  return treatment == TransonicTreatment::blend ? "blend" : "switch";
+}
+
 TheoryChoice choose_theory(double mach, const TransonicRule& rule) {
   std::ostringstream text;
-  if (rule.enabled && mach >= rule.subsonic_limit && mach < 1.0) {
+  if (rule.enabled && rule.treatment == TransonicTreatment::blend && mach > rule.subsonic_limit &&
+      mach < rule.supersonic_limit) {
+    // Both ends belong to the pure theories (w = 0 at the lower, 1 at the
+    // upper limit), so the coefficients are continuous there.
+    const double w = (mach - rule.subsonic_limit) / (rule.supersonic_limit - rule.subsonic_limit);
+    // The weight goes in TheoryChoice (and the strip report), not in this
+    // text: the text names what changes only where the treatment does.
+    text << "transonic blend: (1 - w) x subsonic theory at M = " << rule.subsonic_limit
+         << " + w x supersonic theory at M = " << rule.supersonic_limit
+         << ", w linear in M over the band";
+    TheoryChoice choice{AeroRegime::subsonic, rule.subsonic_limit, text.str()};
+    choice.supersonic_weight = w;
+    choice.supersonic_mach = rule.supersonic_limit;
+    return choice;
+  }
+  if (rule.enabled && rule.treatment == TransonicTreatment::blend &&
+      mach == rule.supersonic_limit) {
+    text << "transonic blend: supersonic theory at M = " << rule.supersonic_limit;
+    return {AeroRegime::supersonic, rule.supersonic_limit, text.str()};
+  }
+  if (rule.enabled && rule.treatment == TransonicTreatment::blend && mach == rule.subsonic_limit) {
+    text << "transonic blend: subsonic theory at M = " << rule.subsonic_limit;
+    return {AeroRegime::subsonic, rule.subsonic_limit, text.str()};
+  }
+  if (rule.enabled && rule.treatment == TransonicTreatment::switch_at_sonic &&
+      mach >= rule.subsonic_limit && mach < 1.0) {
     text << "transonic rule: subsonic theory at M = " << rule.subsonic_limit;
     return {AeroRegime::subsonic, rule.subsonic_limit, text.str()};
   }
-  if (rule.enabled && mach >= 1.0 && mach <= rule.supersonic_limit) {
+  if (rule.enabled && rule.treatment == TransonicTreatment::switch_at_sonic && mach >= 1.0 &&
+      mach <= rule.supersonic_limit) {
     text << "transonic rule: supersonic theory at M = " << rule.supersonic_limit;
     return {AeroRegime::supersonic, rule.supersonic_limit, text.str()};
   }

@@ -23,17 +23,40 @@ double tip_relative_mach(const OperatingPoint& op, double tip_radius_m);
 
 enum class AeroRegime { subsonic, supersonic };
 
+/// How strips between the two limits are treated (docs/theory/assembly.md).
+enum class TransonicTreatment {
+  /// The paper's rule (II.D): the subsonic theory at subsonic_limit below
+  /// M = 1, the supersonic theory at supersonic_limit from M = 1 on; the
+  /// coefficients jump at M = 1.
+  switch_at_sonic,
+  /// Linear interpolation in M of the coefficients between the subsonic
+  /// theory at subsonic_limit and the supersonic theory at
+  /// supersonic_limit: continuous in M.
+  blend,
+};
+
+/// "switch" or "blend" (the [aero] transonic_treatment values).
+const char* to_string(TransonicTreatment treatment);
+
 struct TransonicRule {
   bool enabled = true;
+  TransonicTreatment treatment = TransonicTreatment::switch_at_sonic;
   double subsonic_limit = 0.9;  ///< stations with this <= M < 1 use the subsonic theory at this M
   double supersonic_limit =
       1.1;  ///< stations with 1 <= M <= this use the supersonic theory at this M
 };
 
+/// The theory (or, blended, the two theories) a strip's coefficients come
+/// from: C = (1 - w) C_regime(mach_used) + w C_supersonic(supersonic_mach),
+/// w = supersonic_weight. w is 0 except strictly inside the blend band, where
+/// regime is subsonic and mach_used the subsonic limit.
 struct TheoryChoice {
   AeroRegime regime = AeroRegime::subsonic;
   double mach_used = 0.0;
   std::string rule;  ///< "none", "subsonic at 0.9" ...
+  double supersonic_weight = 0.0;
+  double supersonic_mach = 0.0;
+  bool blended() const { return supersonic_weight > 0.0; }
 };
 
 /// Throws DomainError for M = 1 exactly when the rule is disabled.

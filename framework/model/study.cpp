@@ -113,6 +113,16 @@ std::vector<ParameterSpec> aero_parameters() {
        {},
        {},
        "replace strips near M = 1 by the nearest valid Mach number (Kaza & Kielb II.D)"},
+      {"transonic_treatment",
+       ParameterType::string,
+       "",
+       ParameterValue{std::string("switch")},
+       {},
+       {},
+       {"switch", "blend"},
+       "switch (the paper): subsonic theory at subsonic_limit for M < 1, supersonic theory at "
+       "supersonic_limit for M >= 1 (coefficients jump at M = 1); blend: coefficients "
+       "interpolated linearly in M between those two, continuous (docs/theory/assembly.md)"},
       {"subsonic_limit",
        ParameterType::real,
        "1",
@@ -353,6 +363,36 @@ Study build_study(config::ConfigDocument doc, const StudyOptions& options,
     aero.rule.enabled = aero_values.get_bool("transonic_rule");
     aero.rule.subsonic_limit = aero_values.get_real("subsonic_limit");
     aero.rule.supersonic_limit = aero_values.get_real("supersonic_limit");
+    if (aero_values.get_string("transonic_treatment") == "blend") {
+      aero.rule.treatment = TransonicTreatment::blend;
+      if (!aero.rule.enabled) {
+        issues.add(study.doc.location("aero.transonic_treatment"), "aero.transonic_treatment",
+                   "transonic_treatment = \"blend\" needs transonic_rule = true");
+      }
+      // The blend evaluates the subsonic theory at subsonic_limit and the
+      // supersonic one at supersonic_limit on every strip of its band: both
+      // plugins must accept those Mach numbers (probed on a cascade that
+      // leaves the Mach number the only possible objection).
+      AeroCase probe;
+      probe.reduced_frequency = 0.5;
+      probe.stagger_rad = 1.3;
+      probe.mach = aero.rule.subsonic_limit;
+      if (const std::string problem = aero.subsonic->check(probe); !problem.empty()) {
+        issues.add(study.doc.location("aero.subsonic_limit"), "aero.subsonic_limit",
+                   "the blend evaluates the subsonic theory at subsonic_limit = " +
+                       std::to_string(aero.rule.subsonic_limit) + ", which " + aero.subsonic_name +
+                       " refuses: " + problem);
+      }
+      probe.mach = aero.rule.supersonic_limit;
+      if (aero.supersonic) {
+        if (const std::string problem = aero.supersonic->check(probe); !problem.empty()) {
+          issues.add(study.doc.location("aero.supersonic_limit"), "aero.supersonic_limit",
+                     "the blend evaluates the supersonic theory at supersonic_limit = " +
+                         std::to_string(aero.rule.supersonic_limit) + ", which " +
+                         aero.supersonic_name + " refuses: " + problem);
+        }
+      }
+    }
     study.aero = std::make_shared<AeroMatrixBuilder>(std::move(aero), study.threads);
   }
   if (study.structure && study.mistuning) {
@@ -480,8 +520,7 @@ CascadeProblem make_problem(const Study& study, const AssembledCascade& cascade,
     // Mistuning changes stiffness or mass, not the mode-shape kinematics of
     // the strips: blade 0's strips stand for every blade.
     problem.aero = study.aero->build(cascade.blades.front(), op, problem.blade_count,
-                                     omega_aero_rad_s, report, phases, accuracy,
-                                     strip_omega_rad_s);
+                                     omega_aero_rad_s, report, phases, accuracy, strip_omega_rad_s);
   } else {
     problem.aero.assign(problem.blade_count, Eigen::MatrixXcd::Zero(dofs, dofs));
   }

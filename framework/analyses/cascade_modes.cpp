@@ -45,6 +45,17 @@ std::vector<ParameterSpec> mode_settings_parameters() {
        1000.0,
        {},
        "iterations before a mode is declared not converged"},
+      {"fixed_point_scan",
+       ParameterType::boolean,
+       "",
+       ParameterValue{true},
+       {},
+       {},
+       {},
+       "where the frequency iteration fails or an acoustic resonance is within reach, scan the "
+       "mode's frequency window for every fixed point and report the one reached by "
+       "continuation from the structural frequency (docs/theory/assembly.md); false: the plain "
+       "iteration's"},
       {"families",
        ParameterType::string_array,
        "",
@@ -92,6 +103,7 @@ CascadeModesSettings read_mode_settings(const ParameterSet& p) {
   s.frequency_iteration = p.get_bool("frequency_iteration");
   s.iteration.tolerance = p.get_real("iteration_tolerance");
   s.iteration.max_iterations = static_cast<int>(p.get_int("max_iterations"));
+  s.iteration.scan_fixed_points = p.get_bool("fixed_point_scan");
   s.selection.families = p.get_string_array("families");
   s.least_stable_only = static_cast<int>(p.get_int("least_stable_only"));
   const std::string unconverged = p.get_string("unconverged_modes");
@@ -395,10 +407,16 @@ CascadeModesResult cascade_modes(const model::Study& study, const OperatingPoint
       mode.iterations = m.iterations;
       mode.converged = m.converged;
       mode.omega_aero_rad_s = m.omega_aero_rad_s;
+      mode.fixed_points = m.fixed_points;
+      mode.fixed_point_scan = m.scanned;
+      mode.fixed_point_frequencies_rad_s = m.fixed_point_frequencies_rad_s;
+      mode.structural_frequency_rad_s = m.structural_frequency_rad_s;
+      mode.iteration_note = m.note;
       if (!m.converged && failures.size() < 400) {
         failures += "\n  mode at " + std::to_string(mode.summary.frequency_hz) + " Hz, IBPA " +
                     std::to_string(mode.summary.ibpa_deg) +
-                    " deg: " + std::to_string(m.iterations) + " iterations";
+                    " deg: " + std::to_string(m.iterations) + " iterations" +
+                    (m.note.empty() ? "" : " (" + m.note + ")");
       }
       result.modes.push_back(std::move(mode));
     }
@@ -454,6 +472,14 @@ results::Json eigenvalues_json(const CascadeModesResult& r) {
     e.set("converged", m.converged);
     e.set("iterations", m.iterations);
     e.set("aero_frequency_rad_s", m.omega_aero_rad_s);
+    e.set("fixed_points", m.fixed_points);
+    e.set("fixed_point_scan", m.fixed_point_scan);
+    if (m.fixed_point_scan) {
+      e.set("fixed_point_frequencies_rad_s",
+            results::Json::numbers(m.fixed_point_frequencies_rad_s));
+      e.set("structural_frequency_rad_s", m.structural_frequency_rad_s);
+    }
+    if (!m.iteration_note.empty()) e.set("iteration_note", m.iteration_note);
     e.set("gamma", results::Json::numbers({m.summary.gamma.real(), m.summary.gamma.imag()}));
     list.push(std::move(e));
   }
@@ -462,9 +488,9 @@ results::Json eigenvalues_json(const CascadeModesResult& r) {
 
 results::CsvTable eigenvalues_csv(const CascadeModesResult& r) {
   results::CsvTable csv;
-  csv.columns = {"mode",     "mu_bar",  "nu_bar",    "frequency_hz", "damping_ratio",
-                 "ibpa_deg", "family",  "converged", "iterations",   "aero_frequency_rad_s",
-                 "gamma_re", "gamma_im"};
+  csv.columns = {"mode",     "mu_bar",   "nu_bar",      "frequency_hz", "damping_ratio",
+                 "ibpa_deg", "family",   "converged",   "iterations",   "aero_frequency_rad_s",
+                 "gamma_re", "gamma_im", "fixed_points"};
   for (std::size_t i = 0; i < r.modes.size(); ++i) {
     const auto& m = r.modes[i];
     csv.add_row(
@@ -474,7 +500,7 @@ results::CsvTable eigenvalues_csv(const CascadeModesResult& r) {
          results::format_number(m.summary.ibpa_deg), to_string(m.summary.family),
          m.converged ? "true" : "false", std::to_string(m.iterations),
          results::format_number(m.omega_aero_rad_s), results::format_number(m.summary.gamma.real()),
-         results::format_number(m.summary.gamma.imag())});
+         results::format_number(m.summary.gamma.imag()), std::to_string(m.fixed_points)});
   }
   return csv;
 }

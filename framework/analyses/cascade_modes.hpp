@@ -42,6 +42,12 @@ struct CascadeMode {
   int iterations = 0;
   bool converged = true;
   double omega_aero_rad_s = 0.0;
+  /// Fixed points of the frequency iteration found (model::IteratedMode).
+  int fixed_points = 1;
+  bool fixed_point_scan = false;
+  std::vector<double> fixed_point_frequencies_rad_s;
+  double structural_frequency_rad_s = 0.0;
+  std::string iteration_note;
 };
 
 struct CascadeModesResult {

@@ -37,6 +37,8 @@ if(NOT tomlplusplus_FOUND)
   target_include_directories(tomlplusplus::tomlplusplus INTERFACE ${TOMLPP_INCLUDE_DIR})
 endif()
 find_package(Threads REQUIRED)
+# Optional: NLopt (libnlopt-cxx-dev) for the mistuning_design analysis.
+find_package(NLopt CONFIG QUIET)
 
 set(ASTROMIC_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/plugins)
 set(ASTROMIC_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/astromic/plugins)

@@ -19,12 +19,29 @@ add_library(astromic_framework STATIC
   analyses/campbell.cpp
   analyses/stability.cpp
   analyses/flutter_boundary.cpp
-  analyses/section_comparison.cpp)
+  analyses/section_comparison.cpp
+  analyses/sensitivities.cpp
+  analyses/sensitivities_analysis.cpp
+  analyses/mistuning_design.cpp)
 target_include_directories(astromic_framework PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(astromic_framework PUBLIC BOOST_DLL_USE_STD_FS)
 target_link_libraries(astromic_framework PUBLIC
   astromic::sdk astromic_eigen tomlplusplus::tomlplusplus Boost::headers Threads::Threads ${CMAKE_DL_LIBS})
+
+# NLopt (found at the top level) for the mistuning_design analysis; optional:
+# without it that analysis reports that it is not built in.
+if(TARGET NLopt::nlopt)
+  target_link_libraries(astromic_framework PRIVATE NLopt::nlopt)
+  target_compile_definitions(astromic_framework PRIVATE ASTROMIC_HAVE_NLOPT)
+  message(STATUS "NLopt found: the mistuning_design analysis is built")
+elseif(TARGET NLopt::nlopt_cxx)
+  target_link_libraries(astromic_framework PRIVATE NLopt::nlopt_cxx)
+  target_compile_definitions(astromic_framework PRIVATE ASTROMIC_HAVE_NLOPT)
+  message(STATUS "NLopt found: the mistuning_design analysis is built")
+else()
+  message(STATUS "NLopt not found (libnlopt-cxx-dev): mistuning_design is not built in")
+endif()
 
 # The statically linked list of plugins, for tests (no loading needed).
 add_library(astromic_builtins STATIC plugins/builtin_plugins.cpp)

@@ -45,5 +45,7 @@ AnalysisEntry campbell_analysis();
 AnalysisEntry stability_analysis();
 AnalysisEntry flutter_boundary_analysis();
 AnalysisEntry section_comparison_analysis();
+AnalysisEntry sensitivities_analysis();
+AnalysisEntry mistuning_design_analysis();
 
 }  // namespace astromic::analyses

@@ -395,6 +395,7 @@ CascadeModesResult cascade_modes(const model::Study& study, const OperatingPoint
       mode.iterations = m.iterations;
       mode.converged = m.converged;
       mode.omega_aero_rad_s = m.omega_aero_rad_s;
+      mode.pair = m.pair;
       if (!m.converged && failures.size() < 400) {
         failures += "\n  mode at " + std::to_string(mode.summary.frequency_hz) + " Hz, IBPA " +
                     std::to_string(mode.summary.ibpa_deg) +
@@ -416,6 +417,7 @@ CascadeModesResult cascade_modes(const model::Study& study, const OperatingPoint
       CascadeMode mode;
       mode.summary = summarize(pair, result.problem, result.cascade.blades);
       mode.omega_aero_rad_s = result.omega0_rad_s;
+      mode.pair = pair;
       result.modes.push_back(std::move(mode));
     }
   }

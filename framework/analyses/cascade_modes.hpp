@@ -42,6 +42,9 @@ struct CascadeMode {
   int iterations = 0;
   bool converged = true;
   double omega_aero_rad_s = 0.0;
+  /// The eigenpair itself (right eigenvector), at omega_aero_rad_s: what the
+  /// eigenvalue sensitivities (analyses/sensitivities.hpp) start from.
+  CascadeEigenpair pair;
 };
 
 struct CascadeModesResult {

@@ -26,3 +26,9 @@ add_test(NAME sdk_example_builds_and_runs
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk_example_test.sh
           ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sdk_example)
 set_tests_properties(sdk_example_builds_and_runs PROPERTIES TIMEOUT 600)
+
+# Eigenvalue sensitivities and mistuning design against full iterated runs.
+add_executable(test_sensitivities test_sensitivities.cpp)
+target_link_libraries(test_sensitivities PRIVATE astromic_builtins GTest::gtest_main)
+target_compile_definitions(test_sensitivities PRIVATE ASTROMIC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(test_sensitivities DISCOVERY_TIMEOUT 60)

@@ -40,15 +40,31 @@ class DesignPattern final : public MistuningPattern {
   MistuningSymmetry symmetry_;
 };
 
-MistuningSymmetry symmetry_of(const std::vector<double>& delta) {
+// The symmetry of a pattern, to 1e-9: the optimiser's arithmetic leaves
+// rounding-level differences between blades that should be equal, and a
+// pattern declared general costs the full 168-DOF solve per iteration. A
+// pattern within the tolerance is snapped to the exact symmetric one.
+MistuningSymmetry snap_symmetry(std::vector<double>& delta) {
+  constexpr double kTolerance = 1e-9;
   const std::size_t n = delta.size();
+  double mean = 0.0, odd = 0.0, even = 0.0;
+  for (std::size_t s = 0; s < n; ++s) {
+    mean += delta[s] / n;
+    (s % 2 == 0 ? even : odd) += 2.0 * delta[s] / n;
+  }
   bool tuned = true, alternate = n % 2 == 0;
   for (std::size_t s = 0; s < n; ++s) {
-    if (delta[s] != delta[0]) tuned = false;
-    if (delta[s] != delta[s % 2]) alternate = false;
+    if (std::abs(delta[s] - mean) > kTolerance) tuned = false;
+    if (std::abs(delta[s] - (s % 2 == 0 ? even : odd)) > kTolerance) alternate = false;
   }
-  if (tuned) return MistuningSymmetry::tuned;
-  if (alternate) return MistuningSymmetry::alternate;
+  if (tuned) {
+    for (auto& d : delta) d = mean;
+    return MistuningSymmetry::tuned;
+  }
+  if (alternate) {
+    for (std::size_t s = 0; s < n; ++s) delta[s] = s % 2 == 0 ? even : odd;
+    return MistuningSymmetry::alternate;
+  }
   return MistuningSymmetry::general;
 }
 
@@ -63,8 +79,9 @@ struct Evaluation {
 class Evaluator {
  public:
   Evaluator(model::Study& study, std::vector<OperatingPoint> ops, BladeParameter parameter,
-            CascadeModesSettings settings, std::size_t slots)
-      : study_(study),
+            CascadeModesSettings settings, std::size_t slots, const Progress& progress)
+      : progress_(progress),
+        study_(study),
         ops_(std::move(ops)),
         parameter_(std::move(parameter)),
         settings_(std::move(settings)),
@@ -87,11 +104,12 @@ class Evaluator {
 
   // A full frequency-iterated run at every operating point; with
   // `gradients`, the sensitivities of the top `slots` modes of each.
-  Evaluation evaluate(const std::vector<double>& delta, bool gradients,
+  Evaluation evaluate(std::vector<double> delta, bool gradients,
                       const CascadeModesSettings* override_settings = nullptr) {
     ++evaluations_;
+    const MistuningSymmetry symmetry = snap_symmetry(delta);
     const auto mods = modifications(delta);
-    study_.mistuning = std::make_shared<DesignPattern>(mods, symmetry_of(delta));
+    study_.mistuning = std::make_shared<DesignPattern>(mods, symmetry);
     Evaluation e;
     for (const OperatingPoint& op : ops_) {
       CascadeModesResult r =
@@ -125,10 +143,18 @@ class Evaluator {
       }
       e.runs.push_back(std::move(r));
     }
+    if (gradients) {
+      double largest = 0.0;
+      for (double d : delta) largest = std::max(largest, std::abs(d));
+      progress_.report("mistuning_design: evaluation " + std::to_string(evaluations_) +
+                       ", max |delta| " + std::to_string(largest) + ", worst mu_bar " +
+                       std::to_string(e.worst_mu));
+    }
     return e;
   }
 
  private:
+  const Progress& progress_;
   model::Study& study_;
   std::vector<OperatingPoint> ops_;
   BladeParameter parameter_;
@@ -330,7 +356,7 @@ DesignResult optimise(Evaluator& evaluator, const DesignProblem& p, const std::v
   opt.set_lower_bounds(lower);
   opt.set_upper_bounds(upper);
   opt.set_xtol_abs(p.tolerance * p.delta_max);
-  opt.set_ftol_abs(1e-3);  // 1e-6 in mu_bar
+  opt.set_ftol_abs(1e-4);  // 1e-7 in mu_bar
   opt.set_maxeval(p.max_evaluations);
   DesignResult out;
   out.start = start_name;
@@ -428,7 +454,7 @@ void run_mistuning_design(AnalysisRun& run) {
   }
   const int random_starts = static_cast<int>(p.get_int("random_starts"));
   const std::size_t slots = static_cast<std::size_t>(p.get_int("modes_per_point"));
-  Evaluator evaluator(study, ops, parameter, settings, slots);
+  Evaluator evaluator(study, ops, parameter, settings, slots, run.progress);
   const int blades = evaluator.blades();
 
   results::Json runs = results::Json::array();
@@ -456,8 +482,8 @@ void run_mistuning_design(AnalysisRun& run) {
     const Evaluation alt = evaluator.evaluate(alternate, false, &verify);
     std::vector<std::pair<std::string, std::vector<double>>> starts;
     if (problem.kind == "max_margin") {
+      // (-alternate is alternate shifted by one blade: the same design.)
       starts.emplace_back("alternate", alternate);
-      starts.emplace_back("alternate_reversed", alternate_pattern(blades, -dmax));
     } else {
       starts.emplace_back("alternate", alternate_pattern(blades, 0.5 * dmax));
     }

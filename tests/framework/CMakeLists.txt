@@ -30,5 +30,9 @@ set_tests_properties(sdk_example_builds_and_runs PROPERTIES TIMEOUT 600)
 # Eigenvalue sensitivities and mistuning design against full iterated runs.
 add_executable(test_sensitivities test_sensitivities.cpp)
 target_link_libraries(test_sensitivities PRIVATE astromic_builtins GTest::gtest_main)
-target_compile_definitions(test_sensitivities PRIVATE ASTROMIC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(test_sensitivities PRIVATE
+  ASTROMIC_CLI="$<TARGET_FILE:astromic>"
+  ASTROMIC_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  ASTROMIC_TEST_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/configs")
+add_dependencies(test_sensitivities astromic astromic_plugins)
 gtest_discover_tests(test_sensitivities DISCOVERY_TIMEOUT 60)

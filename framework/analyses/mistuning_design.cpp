@@ -401,6 +401,44 @@ void plot_pattern(AnalysisRun& run, const std::string& stem, const std::vector<d
   if (!plot.rendered) run.progress.report(plot.message);
 }
 
+// A manufacturing set of k blade types: the pattern's values grouped into k
+// levels by one-dimensional k-means (Lloyd's iteration from evenly spaced
+// quantiles), each blade getting its level. Deterministic.
+std::vector<double> round_to_types(const std::vector<double>& delta, int types) {
+  std::vector<double> sorted = delta;
+  std::sort(sorted.begin(), sorted.end());
+  const std::size_t n = sorted.size();
+  std::vector<double> level(types);
+  for (int k = 0; k < types; ++k)
+    level[k] = sorted[std::min(n - 1, static_cast<std::size_t>((k + 0.5) * n / types))];
+  std::vector<int> owner(n, 0);
+  for (int it = 0; it < 100; ++it) {
+    for (std::size_t s = 0; s < n; ++s) {
+      int best = 0;
+      for (int k = 1; k < types; ++k)
+        if (std::abs(delta[s] - level[k]) < std::abs(delta[s] - level[best])) best = k;
+      owner[s] = best;
+    }
+    std::vector<double> sum(types, 0.0);
+    std::vector<int> count(types, 0);
+    for (std::size_t s = 0; s < n; ++s) {
+      sum[owner[s]] += delta[s];
+      ++count[owner[s]];
+    }
+    bool moved = false;
+    for (int k = 0; k < types; ++k) {
+      if (count[k] == 0) continue;
+      const double next = sum[k] / count[k];
+      if (next != level[k]) moved = true;
+      level[k] = next;
+    }
+    if (!moved) break;
+  }
+  std::vector<double> out(n);
+  for (std::size_t s = 0; s < n; ++s) out[s] = level[owner[s]];
+  return out;
+}
+
 std::string percent_label(double x) {
   std::ostringstream s;
   s << std::round(x * 1000.0) / 10.0;
@@ -453,6 +491,7 @@ void run_mistuning_design(AnalysisRun& run) {
     ops.push_back(op);
   }
   const int random_starts = static_cast<int>(p.get_int("random_starts"));
+  const int blade_types = static_cast<int>(p.get_int("blade_types"));
   const std::size_t slots = static_cast<std::size_t>(p.get_int("modes_per_point"));
   Evaluator evaluator(study, ops, parameter, settings, slots, run.progress);
   const int blades = evaluator.blades();
@@ -540,6 +579,28 @@ void run_mistuning_design(AnalysisRun& run) {
       best.verified = alt.runs.front();
     }
     const std::string tag = "dmax_" + percent_label(dmax);
+    if (blade_types > 0) {
+      // The continuous optimum rounded to k blade types, verified.
+      const std::vector<double> typed = round_to_types(best.delta, blade_types);
+      const Evaluation v = evaluator.evaluate(typed, false, &verify);
+      results::CsvTable pattern;
+      pattern.columns = {"blade", "delta", "scale"};
+      for (int b = 0; b < blades; ++b)
+        pattern.add_row({std::to_string(b), results::format_number(typed[b]),
+                         results::format_number(1.0 + typed[b])});
+      run.out.write_text("pattern_" + tag + "_types_" + std::to_string(blade_types) + ".csv",
+                         pattern.to_string());
+      table.add_row({results::format_number(dmax),
+                     best.start + " rounded to " + std::to_string(blade_types) + " types", "",
+                     results::format_number(v.worst_mu), results::format_number(alt.worst_mu),
+                     results::format_number(size_of(typed, false)),
+                     results::format_number(size_of(typed, true)), "0", "rounded", ""});
+      results::Json j = results::Json::object();
+      j.set("blade_types", blade_types);
+      j.set("verified_worst_mu_bar", v.worst_mu);
+      j.set("delta", results::Json::numbers(typed));
+      run.results.set("typed_" + tag, std::move(j));
+    }
     results::CsvTable pattern;
     pattern.columns = {"blade", "delta", "scale"};
     for (int b = 0; b < blades; ++b)
@@ -692,6 +753,15 @@ AnalysisEntry mistuning_design_analysis() {
        100.0,
        {},
        "random start patterns besides the alternate one(s)"});
+  add({"blade_types",
+       ParameterType::integer,
+       "1",
+       ParameterValue{std::int64_t{0}},
+       0.0,
+       100.0,
+       {},
+       "k > 0: also the optimum rounded to k blade types (1-D k-means of its values), verified "
+       "by a full run; 0: continuous"});
   add({"modes_per_point",
        ParameterType::integer,
        "1",

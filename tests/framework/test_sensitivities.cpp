@@ -249,8 +249,9 @@ TEST(MistuningDesign, MaxMarginIsVerifiedAndNeverWorseThanAlternate) {
   const auto dir = astromic::testing::fresh_dir("design_a");
   astromic::testing::write_text(
       dir / "design.toml",
-      design_config("problem = \"max_margin\"\nparameter = \"frequency:torsion\"\n"
-                    "delta_max = [0.02]\nrandom_starts = 1\nmax_evaluations = 15\n"));
+      design_config(
+          "problem = \"max_margin\"\nparameter = \"frequency:torsion\"\n"
+          "delta_max = [0.02]\nrandom_starts = 1\nmax_evaluations = 15\nblade_types = 2\n"));
   const auto run = astromic::testing::run_cli("run design.toml -o out", dir);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const std::string csv = astromic::testing::read_text(dir / "out" / "design_runs.csv");
@@ -265,7 +266,11 @@ TEST(MistuningDesign, MaxMarginIsVerifiedAndNeverWorseThanAlternate) {
     std::vector<std::string> f;
     std::stringstream cells(line);
     for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
-    ASSERT_GE(f.size(), 5u);
+    ASSERT_GE(f.size(), 9u);
+    if (f[8] == "rounded") {  // the optimum on 2 blade types, verified
+      EXPECT_LT(std::stod(f[3]), std::stod(f[4]) + 1e-12);
+      continue;
+    }
     const double optimiser = std::stod(f[2]), verified = std::stod(f[3]);
     alternate = std::stod(f[4]);
     EXPECT_NEAR(optimiser, verified, 1e-6);
@@ -275,6 +280,7 @@ TEST(MistuningDesign, MaxMarginIsVerifiedAndNeverWorseThanAlternate) {
   EXPECT_EQ(starts, 2);
   EXPECT_LE(best, alternate + 1e-12) << "the optimum is never worse than alternate +-delta_max";
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "pattern_dmax_2.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "pattern_dmax_2_types_2.csv"));
 }
 
 TEST(MistuningDesign, MinMistuningMeetsTheMarginWithLessThanTheAlternateBound) {

@@ -54,6 +54,8 @@ AnalysisEntry campbell_analysis();
 AnalysisEntry stability_analysis();
 AnalysisEntry flutter_boundary_analysis();
 AnalysisEntry section_comparison_analysis();
+AnalysisEntry sensitivities_analysis();
+AnalysisEntry mistuning_design_analysis();
 
 /// Checks of [flutter_boundary] (flutter_boundary_checks.cpp).
 void check_flutter_boundary(model::SectionCheck& check);

@@ -48,6 +48,9 @@ struct CascadeMode {
   std::vector<double> fixed_point_frequencies_rad_s;
   double structural_frequency_rad_s = 0.0;
   std::string iteration_note;
+  /// The eigenpair itself (right eigenvector), at omega_aero_rad_s: what the
+  /// eigenvalue sensitivities (analyses/sensitivities.hpp) start from.
+  CascadeEigenpair pair;
 };
 
 struct CascadeModesResult {

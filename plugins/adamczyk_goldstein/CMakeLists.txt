@@ -1,20 +1,23 @@
 # Adamczyk-Goldstein supersonic cascade aerodynamics (aero plugin).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
-add_library(astromic_ag_core STATIC supersonic_cascade.cpp)
+add_library(astromic_ag_core STATIC supersonic_cascade.cpp dense_kernels.cpp)
 target_include_directories(astromic_ag_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# Complex products and LU solves go to BLAS/LAPACK (OpenBLAS, as for the
-# eigensolver): several times Eigen's own kernels at these sizes.
-target_link_libraries(astromic_ag_core PUBLIC astromic::sdk Eigen3::Eigen
-                                       PRIVATE astromic_dense_lapack)
+# No BLAS/LAPACK: the small complex products and LU solves are in
+# dense_kernels.cpp (a library call's overhead dominated at these sizes, and
+# OpenBLAS brought worker threads into every process that loaded the plugin).
+target_link_libraries(astromic_ag_core PUBLIC astromic::sdk Eigen3::Eigen)
 # Hidden visibility so that the MODULE exports only the plugin entry points.
 set_target_properties(astromic_ag_core PROPERTIES POSITION_INDEPENDENT_CODE ON
                                                   CXX_VISIBILITY_PRESET hidden
                                                   VISIBILITY_INLINES_HIDDEN ON)
 target_compile_features(astromic_ag_core PUBLIC cxx_std_20)
 # Complex products and quotients of finite numbers without the C99 Annex G
-# inf/nan recovery (a library call per operation otherwise).
-target_compile_options(astromic_ag_core PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fcx-limited-range>)
+# inf/nan recovery (a library call per operation otherwise). No FMA
+# contraction: the AVX2/AVX-512 versions of the kernels must give the
+# baseline's bits (results independent of ASTROMIC_SIMD).
+target_compile_options(astromic_ag_core PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fcx-limited-range>
+                                                $<$<CXX_COMPILER_ID:GNU>:-ffp-contract=off>)
 
 add_library(astromic_adamczyk_goldstein_static STATIC ag_plugin.cpp)
 target_link_libraries(astromic_adamczyk_goldstein_static PUBLIC astromic_ag_core)
@@ -32,3 +35,12 @@ set_target_properties(adamczyk_goldstein PROPERTIES
   CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON
   LIBRARY_OUTPUT_DIRECTORY ${ASTROMIC_PLUGIN_OUTPUT_DIR})
+
+# The previous version (1.2.0), frozen, for bench_ag's side-by-side timings
+# and case-by-case comparison; built only when the benchmarks ask for it.
+add_library(astromic_ag_reference STATIC EXCLUDE_FROM_ALL reference/supersonic_cascade_v1_2.cpp)
+target_include_directories(astromic_ag_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/reference)
+target_link_libraries(astromic_ag_reference PUBLIC astromic::sdk Eigen3::Eigen
+                                            PRIVATE astromic_dense_lapack)
+target_compile_features(astromic_ag_reference PUBLIC cxx_std_20)
+target_compile_options(astromic_ag_reference PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fcx-limited-range>)

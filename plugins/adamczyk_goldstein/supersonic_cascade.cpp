@@ -23,14 +23,7 @@
 #include <sstream>
 #include <vector>
 
-// BLAS and LAPACK (OpenBLAS); LAPACK's complex type as std::complex
-// (layout-compatible), which must be set before lapacke.h.
-#include <cblas.h>
-#define lapack_complex_float std::complex<float>
-#define lapack_complex_double std::complex<double>
-#include <lapacke.h>
-// Declared here too: a cblas.h other than OpenBLAS's lacks it.
-extern "C" void openblas_set_num_threads(int num_threads);
+#include "dense_kernels.hpp"
 
 namespace astromic::supersonic {
 namespace {
@@ -1018,52 +1011,27 @@ Eigen::VectorXcd exponential_sums(const FarContour& contour, const std::vector<C
   return kc;
 }
 
-// The framework evaluates strips on its own threads; OpenBLAS threads on top
-// of those only oversubscribe the cores (a flutter boundary ran 25 times
-// slower). The library is this plugin's own link, so it is set here, once.
-void single_threaded_blas() {
-  static const bool done = [] {
-    openblas_set_num_threads(1);
-    return true;
-  }();
-  (void)done;
-}
-
 // Solves a x = b (b: one column per right-hand side) by LU with partial
-// pivoting, overwriting a with the factors and b with the solution. LAPACK's
-// zgesv (OpenBLAS) rather than Eigen's LU: 6.7 against 15 us for n = 28 and
-// two right-hand sides, 43 against 105 us (a plain loop) for n = 63.
+// pivoting, overwriting a and b with the solution (dense_kernels.hpp).
 void solve_in_place(Eigen::MatrixXcd& a, Eigen::MatrixXcd& b) {
-  single_threaded_blas();
-  const auto n = static_cast<lapack_int>(a.rows());
-  std::vector<lapack_int> pivots(static_cast<std::size_t>(n));
-  const lapack_int info =
-      LAPACKE_zgesv_work(LAPACK_COL_MAJOR, n, static_cast<lapack_int>(b.cols()), a.data(), n,
-                         pivots.data(), b.data(), static_cast<lapack_int>(b.outerStride()));
-  if (info != 0)
-    throw ConvergenceError("adamczyk_goldstein: singular collocation system (zgesv info " +
-                           std::to_string(info) + ")");
+  if (!dense::solve(a, b))
+    throw ConvergenceError("adamczyk_goldstein: singular or non-finite collocation system");
 }
 
-// c = alpha a b + beta c for column-major blocks (unit inner stride) by the
-// BLAS: OpenBLAS's complex kernels are several times Eigen's own at the
-// sizes met here (n ~ 30-100).
+// c = alpha a b (+ c when accumulate) for column-major blocks (unit inner stride).
 template <class A, class B, class C>
-void multiply_add(Complex alpha, const A& a, const B& b, Complex beta, C&& c) {
-  single_threaded_blas();
-  cblas_zgemm(CblasColMajor, CblasNoTrans, CblasNoTrans, static_cast<int>(a.rows()),
-              static_cast<int>(b.cols()), static_cast<int>(a.cols()), &alpha, a.data(),
-              static_cast<int>(a.outerStride()), b.data(), static_cast<int>(b.outerStride()), &beta,
-              c.data(), static_cast<int>(c.outerStride()));
+void multiply_add(Complex alpha, const A& a, const B& b, bool accumulate, C&& c) {
+  dense::multiply(static_cast<int>(a.rows()), static_cast<int>(b.cols()),
+                  static_cast<int>(a.cols()), alpha, a.data(), static_cast<int>(a.outerStride()),
+                  b.data(), static_cast<int>(b.outerStride()), accumulate, c.data(),
+                  static_cast<int>(c.outerStride()));
 }
 
 // target.leftCols(source.cols()) += factor * source, same row count
 // (Eigen's expression for a complex scalar times a complex matrix was five
 // times slower than this loop here).
 void add_scaled(Eigen::MatrixXcd& target, Complex factor, const Eigen::MatrixXcd& source) {
-  Complex* dst = target.data();
-  const Complex* src = source.data();
-  for (Eigen::Index i = 0; i < source.size(); ++i) dst[i] += factor * src[i];
+  dense::add_scaled(target.data(), factor, source.data(), static_cast<std::size_t>(source.size()));
 }
 
 // Blade pressure from the emitted downwash, p = (a + H * a) / beta, as a
@@ -1111,20 +1079,16 @@ struct SigmaFree {
   struct Image {
     int n;
     Eigen::MatrixXcd rows;       // nb x (nodes reached)
-    Eigen::MatrixXcd influence;  // rows * response: T_n P^{-1}, made at the third phase
+    Eigen::MatrixXcd influence;  // rows * response: T_n P^{-1}, made at the first phase
   };
   std::vector<Image> images;
   Eigen::MatrixXcd response;  // sheet downwash at all nodes per unit blade pressure
-  int solves = 0;             // phases solved with this part (decides when T_n pay off)
-  // Far kernel (contour only): sample points r_c on [-2, 2] and two ways to
-  // w_j K_far(x_i - x_j): the Chebyshev series summed at each pair (first
-  // phases), or a matrix of interpolation weights, nb^2 x nc (later phases;
-  // it is larger than all the rest, so it is made only when it pays).
+  // Far kernel (contour only): sample points r_c on [-2, 2]; w_j K_far(x_i - x_j)
+  // is its Chebyshev series summed at each node pair.
   std::vector<double> far_r;
-  Eigen::MatrixXd far_cos;     // cos(m theta_c): Chebyshev series from the samples
-  std::vector<double> far_u;   // (x_i - x_j) / 2 for the pairs i >= j, column by column
-  std::vector<double> far_w;   // 2 u^2 - 1 of those pairs
-  Eigen::MatrixXd far_interp;  // made at the third phase (far_kernel_weights)
+  Eigen::MatrixXd far_cos;    // cos(m theta_c): Chebyshev series from the samples
+  std::vector<double> far_u;  // (x_i - x_j) / 2 for the pairs i >= j, column by column
+  std::vector<double> far_w;  // 2 u^2 - 1 of those pairs
   // The contour built without cascade poles, which serves every phase whose
   // poles keep clear of it, and e^{s_n r_c} at its nodes (rows: samples r_c);
   // made when a phase first uses them.
@@ -1153,45 +1117,9 @@ void far_kernel_samples(const Mesh& mesh, int nc, SigmaFree& out) {
     out.far_w[q] = 2.0 * out.far_u[q] * out.far_u[q] - 1.0;
 }
 
-// The barycentric interpolation from the samples to every node pair
-// difference r = x_i - x_j, times w_j (row i + nb j).
-void far_kernel_weights(const Mesh& mesh, SigmaFree& out) {
-  const int nb = mesh.n_blade();
-  const int nc = static_cast<int>(out.far_r.size());
-  std::vector<double> bw(nc);
-  for (int c = 0; c < nc; ++c) bw[c] = (c % 2 == 0 ? 1.0 : -1.0) * std::sin(kPi * (c + 0.5) / nc);
-  // The samples are symmetric (r_{nc-1-c} = -r_c, barycentric weights equal
-  // up to a common sign), so the weights at -r are those at r reversed.
-  // Filled pair by pair (contiguous), transposed once at the end.
-  Eigen::MatrixXd by_pair(nc, static_cast<Eigen::Index>(nb) * nb);
-  std::vector<double> f(nc);
-  for (int j = 0; j < nb; ++j) {
-    for (int i = j; i < nb; ++i) {
-      const double r = mesh.x(i) - mesh.x(j);
-      double den = 0.0;
-      for (int c = 0; c < nc; ++c) {
-        f[c] = bw[c] / (r - out.far_r[c]);
-        den += f[c];
-      }
-      if (std::isfinite(den)) {
-        const double inv = 1.0 / den;
-        for (int c = 0; c < nc; ++c) f[c] *= inv;
-      } else {  // r is a sample point
-        for (int c = 0; c < nc; ++c) f[c] = r == out.far_r[c] ? 1.0 : 0.0;
-      }
-      double* ij = by_pair.col(i + static_cast<Eigen::Index>(nb) * j).data();
-      double* ji = by_pair.col(j + static_cast<Eigen::Index>(nb) * i).data();
-      for (int c = 0; c < nc; ++c) ij[c] = mesh.w(j) * f[c];
-      if (i != j)
-        for (int c = 0; c < nc; ++c) ji[c] = mesh.w(i) * f[nc - 1 - c];
-    }
-  }
-  out.far_interp = by_pair.transpose();
-}
-
 // w_j K_far(x_i - x_j) from the samples kc through the Chebyshev series
-// K_far(r) = sum_m a_m T_m(r / 2): the same interpolant as far_interp, summed
-// at each pair i >= j only. With u = r / 2 and w = 2 u^2 - 1, the even terms
+// K_far(r) = sum_m a_m T_m(r / 2), the Chebyshev interpolant of the samples,
+// summed at each pair i >= j only. With u = r / 2 and w = 2 u^2 - 1, the even terms
 // are sum a_2l T_l(w) and the odd ones u sum a_2l+1 V_l(w) (T_2l+1(u) = u V_l(w),
 // V the third-kind polynomials); K_far(-r) flips the sign of the odd part, so
 // one pair gives both entries (i, j) and (j, i), at half the work of summing
@@ -1201,42 +1129,26 @@ void far_kernel_by_series(const SigmaFree& parts, const Mesh& mesh, const Eigen:
   const int nc = static_cast<int>(kc.size());
   const Eigen::VectorXcd a = parts.far_cos * kc * (2.0 / nc);  // a_0 doubled here
   const std::size_t pairs = parts.far_u.size();
-  const double* w = parts.far_w.data();
-  // Clenshaw in w over coefficients c_l = a[first + 2 l]; returns b1 and b2 of
-  // the last step (l = 1), from which T- and V-sums are finished below.
-  auto clenshaw = [&](int first, std::vector<double>& b1r, std::vector<double>& b1i,
-                      std::vector<double>& b2r, std::vector<double>& b2i) {
-    b1r.assign(pairs, 0.0);
-    b1i.assign(pairs, 0.0);
-    b2r.assign(pairs, 0.0);
-    b2i.assign(pairs, 0.0);
-    for (int m = first + 2 * ((nc - 1 - first) / 2); m >= first + 2; m -= 2) {
-      const double ar = a[m].real(), ai = a[m].imag();
-      for (std::size_t q = 0; q < pairs; ++q) {
-        const double two_w = 2.0 * w[q];
-        const double nr = ar + two_w * b1r[q] - b2r[q];
-        const double ni = ai + two_w * b1i[q] - b2i[q];
-        b2r[q] = b1r[q];
-        b2i[q] = b1i[q];
-        b1r[q] = nr;
-        b1i[q] = ni;
-      }
-    }
-  };
-  std::vector<double> e1r, e1i, e2r, e2i, o1r, o1i, o2r, o2i;
-  clenshaw(0, e1r, e1i, e2r, e2i);
-  clenshaw(1, o1r, o1i, o2r, o2i);
+  thread_local std::vector<double> a_re, a_im, even_re, even_im, odd_re, odd_im;
+  a_re.resize(nc);
+  a_im.resize(nc);
+  for (int m = 0; m < nc; ++m) {
+    a_re[m] = a[m].real();
+    a_im[m] = a[m].imag();
+  }
+  even_re.resize(pairs);
+  even_im.resize(pairs);
+  odd_re.resize(pairs);
+  odd_im.resize(pairs);
+  dense::chebyshev_pairs(a_re.data(), a_im.data(), nc, parts.far_w.data(), pairs, even_re.data(),
+                         even_im.data(), odd_re.data(), odd_im.data());
   const int nb = mesh.n_blade();
-  const Complex a0 = 0.5 * a[0], a1 = nc > 1 ? a[1] : Complex(0.0, 0.0);
   std::size_t q = 0;
   for (int j = 0; j < nb; ++j)
     for (int i = j; i < nb; ++i, ++q) {
-      // Clenshaw's end: sum c_l phi_l = c_0 + b_1 phi_1 - b_2, with phi_1 = T_1(w) = w
-      // for the even part (c_0 = a_0 / 2) and phi_1 = V_1(w) = 2 w - 1 for the odd part.
-      const double u = parts.far_u[q], ww = w[q], v1 = 2.0 * ww - 1.0;
-      const Complex even(a0.real() + ww * e1r[q] - e2r[q], a0.imag() + ww * e1i[q] - e2i[q]);
-      const Complex odd =
-          u * Complex(a1.real() + v1 * o1r[q] - o2r[q], a1.imag() + v1 * o1i[q] - o2i[q]);
+      const double u = parts.far_u[q];
+      const Complex even(even_re[q], even_im[q]);
+      const Complex odd(u * odd_re[q], u * odd_im[q]);
       k_far(i, j) = mesh.w(j) * (even + odd);
       if (i != j) k_far(j, i) = mesh.w(i) * (even - odd);
     }
@@ -1296,7 +1208,7 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
       }
     }
     Eigen::MatrixXcd rhs(p, nb);
-    multiply_add(-1.0, b, all.topRows(first), 0.0, rhs);
+    multiply_add(-1.0, b, all.topRows(first), false, rhs);
     solve_in_place(c, rhs);
     all.middleRows(first, p) = rhs;
   }
@@ -1315,7 +1227,7 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
   for (int q = 1; q < n_img; ++q) image_ids.push_back(-q);
   // Node values of the sheet downwash per unit blade pressure.
   out->response.resize(nt, nb);
-  multiply_add(1.0, all, out->from_p, 0.0, out->response);
+  multiply_add(1.0, all, out->from_p, false, out->response);
   Row row = Row::Zero(nt);
   std::vector<double> bessel_z(nt), bessel_j0(nt), bessel_j1(nt);
   for (int n : image_ids) {
@@ -1421,24 +1333,17 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
     const double weight = (n < 0 && !contour) ? win[-n] : 1.0;
     return weight * unit_phase(n * g.sigma);
   };
-  // A phase costs one product (phased rows times the response); making the
-  // per-image products T_n costs one such product per image, after which a
-  // phase costs only their sum. They are made at the third phase: a frequency
-  // iteration asks for one or two phases per strip, a full row for all.
-  const bool early_phase = ++parts->solves <= 2;
-  if (early_phase) {
-    Eigen::MatrixXcd rows = Eigen::MatrixXcd::Zero(nb, parts->response.rows());
-    for (const auto& image : parts->images) add_scaled(rows, phase(image.n), image.rows);
-    multiply_add(1.0, rows, parts->response, 1.0, system);
-  } else {
-    for (auto& image : parts->images) {
-      if (image.influence.size() == 0) {
-        image.influence.resize(nb, nb);
-        multiply_add(1.0, image.rows, parts->response.topRows(image.rows.cols()), 0.0,
-                     image.influence);
-      }
-      add_scaled(system, phase(image.n), image.influence);
+  // The per-image products T_n = rows_n x response (made at a strip's first
+  // phase, once per strip) make each phase a sum of nb x nb matrices. Every
+  // phase takes this same route, so that a case's bits do not depend on
+  // which phases a thread computed before it.
+  for (auto& image : parts->images) {
+    if (image.influence.size() == 0) {
+      image.influence.resize(nb, nb);
+      multiply_add(1.0, image.rows, parts->response.topRows(image.rows.cols()), false,
+                   image.influence);
     }
+    add_scaled(system, phase(image.n), image.influence);
   }
   if (contour) {
     // The far kernel K_far(r), r = x - xi in [-2, 2], is analytic there (the
@@ -1458,8 +1363,8 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
                    pole_corrections(g, *parts->generic, poles, correction))) {
       if (parts->far_exp.size() == 0) parts->far_exp = exponential_table(*parts->generic, rc);
       phase_weights(*parts->generic, g.sigma, weights);
-      kc = parts->far_exp * Eigen::Map<const Eigen::VectorXcd>(
-                                weights.data(), static_cast<Eigen::Index>(weights.size()));
+      dense::multiply(nc, 1, static_cast<int>(weights.size()), 1.0, parts->far_exp.data(), nc,
+                      weights.data(), static_cast<int>(weights.size()), false, kc.data(), nc);
       if (!serves)
         for (std::size_t q = 0; q < poles.size(); ++q)
           for (int c = 0; c < nc; ++c) kc[c] += correction[q] * exp_finite(poles[q] * rc[c]);
@@ -1469,18 +1374,7 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
       kc = exponential_sums(own, weights, rc);
     }
     Eigen::MatrixXcd k_far(nb, nb);
-    if (early_phase) {
-      far_kernel_by_series(*parts, mesh, kc, k_far);
-    } else {
-      if (parts->far_interp.size() == 0) far_kernel_weights(mesh, *parts);
-      const Eigen::VectorXd k_re = parts->far_interp * kc.real(),
-                            k_im = parts->far_interp * kc.imag();
-      for (int j = 0; j < nb; ++j)
-        for (int i = 0; i < nb; ++i) {
-          const Eigen::Index row = i + static_cast<Eigen::Index>(nb) * j;
-          k_far(i, j) = Complex(k_re[row], k_im[row]);
-        }
-    }
+    far_kernel_by_series(*parts, mesh, kc, k_far);
     system += k_far;
   }
   Eigen::MatrixXcd rhs(nb, 2);

@@ -4,6 +4,7 @@
 #include "dense_kernels.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -351,12 +352,7 @@ bool lu_baseline(double* re, double* im, int n, int rhs, int row) {
   return lu_body<2>(re, im, n, rhs, row);
 }
 
-#define ASTROMIC_AG_PICK(name) \
-  (simd_level() == 3 ? &name##_avx512 : simd_level() == 2 ? &name##_avx2 : &name##_baseline)
-
-}  // namespace
-
-int simd_level() {
+int best_simd_level() {
   static const int level = [] {
     __builtin_cpu_init();
     int best = 1;
@@ -365,6 +361,14 @@ int simd_level() {
         __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw") &&
         __builtin_cpu_supports("avx512cd"))
       best = 3;
+    return best;
+  }();
+  return level;
+}
+
+std::atomic<int>& current_level() {
+  static std::atomic<int> level = [] {
+    int best = best_simd_level();
     const char* cap = std::getenv("ASTROMIC_SIMD");
     if (cap && std::string(cap) == "avx2") best = std::min(best, 2);
     if (cap && std::string(cap) == "baseline") best = 1;
@@ -373,18 +377,34 @@ int simd_level() {
   return level;
 }
 
+// The version of `name` for the level in use (read at every call: the tests
+// switch it; the branch costs nothing beside the kernels).
+#define ASTROMIC_AG_PICK(name)                                             \
+  (current_level().load(std::memory_order_relaxed) == 3   ? &name##_avx512 \
+   : current_level().load(std::memory_order_relaxed) == 2 ? &name##_avx2   \
+                                                          : &name##_baseline)
+
+}  // namespace
+
+int simd_level() { return current_level().load(std::memory_order_relaxed); }
+
+int set_simd_level(int level) {
+  current_level().store(std::clamp(level, 1, best_simd_level()));
+  return simd_level();
+}
+
 const char* simd_name() {
   return simd_level() == 3 ? "avx512" : simd_level() == 2 ? "avx2" : "baseline";
 }
 
 void multiply(int m, int n, int k, Complex alpha, const Complex* a, int lda, const Complex* b,
               int ldb, bool accumulate, Complex* c, int ldc) {
-  static const auto implementation = ASTROMIC_AG_PICK(multiply);
+  const auto implementation = ASTROMIC_AG_PICK(multiply);
   implementation(m, n, k, alpha, a, lda, b, ldb, accumulate, c, ldc);
 }
 
 void add_scaled(Complex* target, Complex factor, const Complex* source, std::size_t count) {
-  static const auto implementation = ASTROMIC_AG_PICK(axpy);
+  const auto implementation = ASTROMIC_AG_PICK(axpy);
   implementation(reinterpret_cast<double*>(target), reinterpret_cast<const double*>(source), factor,
                  2 * count);
 }
@@ -392,12 +412,12 @@ void add_scaled(Complex* target, Complex factor, const Complex* source, std::siz
 void chebyshev_pairs(const double* a_re, const double* a_im, int nc, const double* w,
                      std::size_t pairs, double* even_re, double* even_im, double* odd_re,
                      double* odd_im) {
-  static const auto implementation = ASTROMIC_AG_PICK(chebyshev_pairs);
+  const auto implementation = ASTROMIC_AG_PICK(chebyshev_pairs);
   implementation(a_re, a_im, nc, w, pairs, even_re, even_im, odd_re, odd_im);
 }
 
 bool solve(Eigen::MatrixXcd& a, Eigen::MatrixXcd& b) {
-  static const auto implementation = ASTROMIC_AG_PICK(lu);
+  const auto implementation = ASTROMIC_AG_PICK(lu);
   const int n = static_cast<int>(a.rows());
   const int rhs = static_cast<int>(b.cols());
   const int row = (n + rhs + kGroup - 1) / kGroup * kGroup;

@@ -24,6 +24,9 @@ using Complex = std::complex<double>;
 int simd_level();
 /// "avx512", "avx2" or "baseline".
 const char* simd_name();
+/// For tests: switch the kernels to `level` (capped at what the processor
+/// has); returns the level now in use.
+int set_simd_level(int level);
 
 /// C = alpha A B (+ C if accumulate), column-major, A m x k, B k x n.
 void multiply(int m, int n, int k, Complex alpha, const Complex* a, int lda, const Complex* b,

@@ -1168,6 +1168,14 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
            res.nodes_per_panel));
   const Mesh& mesh = out->mesh;
   const int nb = mesh.n_blade(), nt = mesh.n_total();
+  // (The windowed image sum, a check in the tests only, needs long wakes.)
+  if (contour && (nb > SupersonicCascade::kMaxBladeNodes || nt > SupersonicCascade::kMaxMeshNodes))
+    throw ConvergenceError("adamczyk_goldstein: the discretisation would need " +
+                           std::to_string(nb) + " blade and " + std::to_string(nt) +
+                           " blade + wake nodes, beyond the caps of " +
+                           std::to_string(SupersonicCascade::kMaxBladeNodes) + " and " +
+                           std::to_string(SupersonicCascade::kMaxMeshNodes) +
+                           " (high reduced frequency near M = 1, or a very wide gap)");
   const int p = mesh.p();
   out->to_p = pressure_matrix(g, mesh);
   if (isolated) return out;
@@ -1433,9 +1441,10 @@ std::string SupersonicCascade::check(const AeroCase& c) {
     os << "mach = " << c.mach << " outside (1, 5] of adamczyk_goldstein";
   else if (!(std::abs(c.stagger_rad) < 0.5 * kPi))
     os << "stagger_rad = " << c.stagger_rad << " outside (-pi/2, pi/2) of adamczyk_goldstein";
-  else if (!(axial < 1.0))
-    os << "axial mach = mach cos(stagger) = " << axial
-       << " not < 1 (supersonic leading-edge locus) in adamczyk_goldstein";
+  else if (!(axial <= kMaxAxialMach))
+    os << "axial mach = mach cos(stagger) = " << axial << " outside (0, " << kMaxAxialMach
+       << "] of adamczyk_goldstein (at 1 the leading-edge locus turns supersonic; near it the "
+          "cost of a case grows without bound)";
   else if (!(c.reduced_frequency >= 1e-3 && c.reduced_frequency <= 10.0))
     os << "reduced_frequency = " << c.reduced_frequency
        << " outside [0.001, 10] of adamczyk_goldstein";
@@ -1518,12 +1527,35 @@ AeroCoefficients SupersonicCascade::evaluate(const AeroCase& c) const {
   static constexpr Rung kLadder[] = {{6, 0.7, 8},    {7, 0.7, 9},    {9, 0.5, 12},
                                      {11, 0.35, 16}, {13, 0.25, 20}, {16, 0.18, 24}};
   const double tol = options_.tolerance;
+  // At an exact resonance (margin below kResonantMargin) the collocation
+  // system can be singular or its solution non-finite: that is reported as
+  // the domain limit it is, never as NaN loads. Anywhere else non-finite
+  // values are a convergence failure.
   auto at = [&](const Rung& rung) {
     Resolution r;
     r.nodes_per_panel = rung.nodes;
     r.max_panel_length = rung.panel;
     r.contour_nodes = rung.contour;
-    return evaluate_at(c, r);
+    auto resonant = [&] {
+      std::ostringstream os;
+      os << "adamczyk_goldstein: interblade phase " << c.ibpa_rad << " rad lies " << margin
+         << " rad from an acoustic resonance (below " << kResonantMargin
+         << "): the loads of the infinite cascade are unbounded there; use a phase at least "
+         << kResonantMargin << " rad away";
+      return DomainError(os.str());
+    };
+    AeroCoefficients out;
+    try {
+      out = evaluate_at(c, r);
+    } catch (const ConvergenceError&) {
+      if (margin < kResonantMargin) throw resonant();
+      throw;
+    }
+    if (!std::isfinite(max_abs(out))) {
+      if (margin < kResonantMargin) throw resonant();
+      throw ConvergenceError("adamczyk_goldstein: non-finite loads");
+    }
+    return out;
   };
   AeroCoefficients prev = at(kLadder[0]);
   AeroCoefficients cur = prev;

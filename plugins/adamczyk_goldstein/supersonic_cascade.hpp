@@ -94,6 +94,15 @@ class SupersonicCascade {
   static constexpr double kNearResonanceMargin = 0.02;
   /// Below this margin the status is resonant.
   static constexpr double kResonantMargin = 1e-6;
+  /// Upper limit of the axial Mach number M cos(stagger) that check()
+  /// accepts: the near images number about 3 / (e - beta d), and beyond it
+  /// the cost of a case grows without bound (seconds at 0.995).
+  static constexpr double kMaxAxialMach = 0.99;
+  /// Caps on a discretisation's size (blade nodes, blade + wake nodes): a
+  /// rung that would need more throws ConvergenceError instead of running
+  /// for minutes (high k near M = 1 asks for thousands of nodes).
+  static constexpr int kMaxBladeNodes = 600;
+  static constexpr int kMaxMeshNodes = 3000;
 
   const Options& options() const { return options_; }
 

@@ -10,15 +10,19 @@
 #include <astromic/plugin.hpp>
 #include <boost/math/quadrature/gauss_kronrod.hpp>
 #include <boost/math/special_functions/bessel.hpp>
+#include <chrono>
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <cstring>
 #include <functional>
 #include <memory>
+#include <thread>
 #include <tuple>
 #include <vector>
 
 #include "ag_plugin.hpp"
+#include "dense_kernels.hpp"
 #include "supersonic_cascade.hpp"
 
 namespace {
@@ -444,19 +448,42 @@ TEST(Cascade, SharedContourAgreesNearResonances) {
   EXPECT_GE(compared, 24);
 }
 
-// A strip's first two phases take cheaper routes than its later ones (the
-// phased image rows times the response instead of the per-image products
-// T_n, the far kernel's Chebyshev series at every node pair instead of the
-// interpolation-weight matrix): both routes must give the same coefficients.
-TEST(Cascade, FirstAndLaterPhasesOfAStripAgree) {
+// No state carried between cases changes numbers, and no instruction set
+// does: a case computed first on a fresh thread (cold per-thread cache),
+// after other phases of its strip (warm cache), and with the AVX-512, AVX2
+// and SSE2 versions of the kernels gives the same bits.
+bool same_bits(const AeroCoefficients& a, const AeroCoefficients& b) {
+  const Complex x[5] = {a.l_hh, a.l_ha, a.l_ah, a.l_aa, Complex(a.error_estimate, 0.0)};
+  const Complex y[5] = {b.l_hh, b.l_ha, b.l_ah, b.l_aa, Complex(b.error_estimate, 0.0)};
+  return std::memcmp(x, y, sizeof x) == 0;
+}
+
+TEST(Determinism, SameBitsOnColdAndWarmCachesAndEveryInstructionSet) {
+  namespace dense = astromic::supersonic::dense;
+  const int best = dense::set_simd_level(3);
   const SupersonicCascade model;
-  for (double k : {0.4613, 1.2377}) {
-    const AeroCase first = make_case(1.1, k, 0.6, 57.7, 38.0, 0.1);
-    const AeroCoefficients early = model.evaluate(first);  // a strip not seen before
-    for (int p = 1; p < 6; ++p) model.evaluate(make_case(1.1, k, 0.6, 57.7, 38.0 + 50.0 * p, 0.1));
-    const AeroCoefficients late = model.evaluate(first);
-    EXPECT_LT(max_diff(early, late), 1e-12 * max_abs(late)) << "k " << k;
+  for (const AeroCase& c : {make_case(1.1, 0.4613, 0.6, 57.7, 38.0, 0.1),
+                            make_case(1.43, 0.38, 0.84, 68.0, 117.0, -0.2)}) {
+    std::vector<AeroCoefficients> results;
+    for (int level = best; level >= 1; --level) {
+      dense::set_simd_level(level);
+      AeroCoefficients cold, warm;
+      std::thread([&] { cold = model.evaluate(c); }).join();  // a thread's cache starts empty
+      std::thread([&] {
+        for (int p = 1; p < 6; ++p) {
+          AeroCase other = c;
+          other.ibpa_rad += 0.9 * p;
+          model.evaluate(other);
+        }
+        warm = model.evaluate(c);
+      }).join();
+      EXPECT_TRUE(same_bits(cold, warm)) << "M " << c.mach << ", " << dense::simd_name();
+      results.push_back(cold);
+    }
+    for (std::size_t i = 1; i < results.size(); ++i)
+      EXPECT_TRUE(same_bits(results[0], results[i])) << "M " << c.mach << ", level " << best - i;
   }
+  dense::set_simd_level(best);
 }
 
 // A low-supersonic strip that a flutter-boundary search met (the transonic
@@ -567,6 +594,47 @@ TEST(Resonance, StatusIsReportedAndValuesStayFinite) {
   EXPECT_TRUE(std::isfinite(std::abs(near.l_aa)));
 }
 
+// Exactly at an acoustic resonance (the closed-form angle, margin 0 to
+// 1e-15 rad) the collocation system of these cases is singular; version
+// 1.2.0 returned NaN loads with status resonant. Every case must give either
+// finite loads with status resonant or a DomainError that names the
+// resonance, never NaN.
+TEST(Resonance, ExactResonanceIsADomainErrorOrFiniteNeverNaN) {
+  const SupersonicCascade loose(Options{1e-2});
+  int domain_errors = 0, finite = 0;
+  struct Case {
+    double mach, k, gap, stagger_rad, ibpa_rad;
+  };
+  for (const Case& cs : {Case{1.4176327525498882, 0.46238016149976308, 1.0819116474909944,
+                              1.0929116185760746, -0.70317970607791569},
+                         Case{2.0207150397550784, 0.68705241495440506, 1.0205780254999004,
+                              1.3005876703026229, -2.5637459806625738},
+                         Case{1.3, 0.4, 0.7, 60.0 * kPi / 180.0, 0.0}}) {
+    AeroCase c;
+    c.mach = cs.mach;
+    c.reduced_frequency = cs.k;
+    c.gap_chord = cs.gap;
+    c.stagger_rad = cs.stagger_rad;
+    for (double resonant : SupersonicCascade::resonant_ibpa_rad(c)) {
+      for (int ulps = -1; ulps <= 1; ++ulps) {
+        c.ibpa_rad = ulps == 0 ? resonant : std::nextafter(resonant, ulps * 10.0);
+        ASSERT_LT(SupersonicCascade::resonance_margin(c), 1e-14);
+        try {
+          const AeroCoefficients a = loose.evaluate(c);
+          EXPECT_TRUE(std::isfinite(max_abs(a)) && std::isfinite(a.error_estimate));
+          EXPECT_EQ(a.status, AeroStatus::resonant);
+          ++finite;
+        } catch (const astromic::DomainError& e) {
+          EXPECT_NE(std::string(e.what()).find("acoustic resonance"), std::string::npos);
+          ++domain_errors;
+        }
+      }
+    }
+  }
+  EXPECT_GT(domain_errors, 0);  // the first two cases are singular there
+  EXPECT_GT(finite, 0);         // the third is not
+}
+
 // ---------------------------------------------------------------------------
 // Smoothness away from resonance: second differences of a parameter sweep are
 // bounded by h^2 times a modest curvature.
@@ -640,11 +708,40 @@ TEST(Domain, OutsideRangeIsRefusedWithMessage) {
   EXPECT_THROW(sc.evaluate(make_case(1.5, 0.4, 0.7, 30.0, 0.0)), astromic::DomainError);
 }
 
+// The stated axial-Mach limit: check() refuses M cos(stagger) above 0.99
+// with the allowed range in the message, evaluate() throws DomainError
+// there, and the descriptor states it. (Up to version 1.2.0 cases at axial
+// Mach 0.996-0.999 ran for up to a minute and then failed to converge.)
+TEST(Domain, AxialMachLimitIsStatedAndEnforced) {
+  auto at_axial = [](double axial) {
+    AeroCase c = make_case(1.3, 0.4, 0.7, 0.0, 90.0);
+    c.stagger_rad = std::acos(axial / c.mach);
+    return c;
+  };
+  const std::string refused = SupersonicCascade::check(at_axial(0.995));
+  EXPECT_NE(refused.find("axial mach"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("0.99]"), std::string::npos) << refused;
+  EXPECT_TRUE(SupersonicCascade::check(at_axial(0.985)).empty());
+  EXPECT_THROW(SupersonicCascade().evaluate(at_axial(0.999)), astromic::DomainError);
+  EXPECT_NE(adamczyk_goldstein_entry().descriptor.description.find("<= 0.99"), std::string::npos);
+}
+
+// A case inside the domain whose discretisation would explode (k 10 at
+// M 1.01: kernel wavenumbers k M / (M - 1) ~ 1000, thousands of blade nodes)
+// stops with ConvergenceError within a bounded time instead of running on.
+TEST(Cascade, CostPerCaseIsBounded) {
+  const AeroCase c = make_case(1.01, 10.0, 1.0, 60.0, 90.0);
+  ASSERT_TRUE(SupersonicCascade::check(c).empty());
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_THROW(SupersonicCascade().evaluate(c), astromic::ConvergenceError);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 30.0);
+}
+
 TEST(Plugin, DescriptorAndFactory) {
   const astromic::PluginEntry& entry = adamczyk_goldstein_entry();
   EXPECT_EQ(entry.descriptor.name, "adamczyk_goldstein");
   EXPECT_EQ(entry.descriptor.kind, astromic::PluginKind::aero_model);
-  EXPECT_EQ(entry.descriptor.version, "1.2.0");
+  EXPECT_EQ(entry.descriptor.version, "1.3.0");
   ASSERT_EQ(entry.descriptor.parameters.size(), 2u);
   EXPECT_EQ(entry.descriptor.parameters[0].name, "tolerance");
   EXPECT_EQ(entry.descriptor.parameters[1].name, "screening");

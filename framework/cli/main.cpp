@@ -1,6 +1,7 @@
 // astromic command line: config -> plugins -> assembled problem -> solver ->
 // results -> plots. Exit codes: 0 success, 1 analysis failed, 2 usage or
 // config error.
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 #if defined(__GLIBC__)
@@ -18,6 +19,10 @@ int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
   mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
 #endif
+  // OpenBLAS (the eigensolver's zggev, in the solver plugins) starts a
+  // worker per core when it is loaded, which happens after this point; the
+  // framework runs its own threads, so BLAS must not add any.
+  setenv("OPENBLAS_NUM_THREADS", "1", 1);
   try {
     return astromic::cli::dispatch(argc, argv);
   } catch (const std::exception& e) {

@@ -1344,14 +1344,22 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
   // The per-image products T_n = rows_n x response (made at a strip's first
   // phase, once per strip) make each phase a sum of nb x nb matrices. Every
   // phase takes this same route, so that a case's bits do not depend on
-  // which phases a thread computed before it.
-  for (auto& image : parts->images) {
-    if (image.influence.size() == 0) {
-      image.influence.resize(nb, nb);
-      multiply_add(1.0, image.rows, parts->response.topRows(image.rows.cols()), false,
-                   image.influence);
+  // which phases a thread computed before it. The windowed image sum (a
+  // check in the tests, with a hundred images and long wakes) takes the
+  // other route for every phase: the phased rows times the response.
+  if (contour) {
+    for (auto& image : parts->images) {
+      if (image.influence.size() == 0) {
+        image.influence.resize(nb, nb);
+        multiply_add(1.0, image.rows, parts->response.topRows(image.rows.cols()), false,
+                     image.influence);
+      }
+      add_scaled(system, phase(image.n), image.influence);
     }
-    add_scaled(system, phase(image.n), image.influence);
+  } else {
+    Eigen::MatrixXcd rows = Eigen::MatrixXcd::Zero(nb, parts->response.rows());
+    for (const auto& image : parts->images) add_scaled(rows, phase(image.n), image.rows);
+    multiply_add(1.0, rows, parts->response, true, system);
   }
   if (contour) {
     // The far kernel K_far(r), r = x - xi in [-2, 2], is analytic there (the

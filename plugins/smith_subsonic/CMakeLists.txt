@@ -13,6 +13,10 @@ set_target_properties(astromic_smith_core PROPERTIES POSITION_INDEPENDENT_CODE O
 # inf/nan recovery (a library call per operation otherwise); the theory never
 # forms infinite intermediates.
 target_compile_options(astromic_smith_core PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fcx-limited-range>)
+# No contraction of a * b + c into a fused multiply-add: the AVX2 and AVX-512
+# versions of the vector code could use it and the baseline cannot, and the
+# results must be the same bits on every instruction set.
+target_compile_options(astromic_smith_core PRIVATE -ffp-contract=off)
 
 add_library(astromic_smith_subsonic_static STATIC smith_plugin.cpp)
 target_link_libraries(astromic_smith_subsonic_static PUBLIC astromic_smith_core)

@@ -61,6 +61,7 @@ struct CaseData {
   // G(delta) ~ -beta / (2 pi delta) + sum_p log_coef[p] delta^p log|delta|
   cd log_coef[kLogTerms];
   int log_terms = 0;
+  double log_cut = 0.0;  // the size limit of the log terms kept (log_cut_for)
   cd wake_residue;
   double cut_on_lo, cut_on_hi;  // range of s = sigma + 2 pi m that can be cut on
   // Large-|s| expansion of the poles and residues, t = 1 / s (index 0: rho = +1,
@@ -215,7 +216,7 @@ constexpr double kHarmonic[5] = {0.0, 1.0, 1.5, 11.0 / 6.0, 25.0 / 12.0};
 
 // The coefficients of sum_p log_coef[p] delta^p log|delta| in G and their
 // number (they depend on M and k only).
-void make_log_terms(CaseData& q) {
+void make_log_terms(CaseData& q, double log_cut) {
   const double b2 = q.beta * q.beta;
   // Large-|alpha| series of the isolated kernel transform (i/2) gamma / (k + alpha)
   //   = (i/2) beta sign(alpha) sum_n c_n alpha^{-n},
@@ -244,9 +245,11 @@ void make_log_terms(CaseData& q) {
       i_power *= kI;
       if (n > 1) fact *= static_cast<double>(n - 1);
       q.log_coef[n - 1] = -q.beta * c_n * i_power / (kTwoPi * fact);
-      // Keep terms while their size on |delta| <= 2 is moderate: beyond, the
-      // alternating series loses digits to cancellation (high k / beta^2).
-      if (abs_finite(q.log_coef[n - 1]) * std::ldexp(1.0, n - 1) > 1e5) {
+      // Keep terms while their size on |delta| <= 2 is below log_cut: beyond,
+      // the alternating series loses digits to cancellation (high k / beta^2).
+      // Each term kept takes a power of delta log|delta| out of the smooth
+      // part, which the Gauss rule then integrates faster.
+      if (abs_finite(q.log_coef[n - 1]) * std::ldexp(1.0, n - 1) > log_cut) {
         q.log_coef[n - 1] = 0.0;
         break;
       }
@@ -255,7 +258,11 @@ void make_log_terms(CaseData& q) {
   }
 }
 
-CaseData make_case_data(const AeroCase& c) {
+// The largest log term kept, from the kernel accuracy eps: its rounding
+// (log_cut * 1e-16) stays a hundredth of eps; at least 1e5, at most 1e7.
+double log_cut_for(double eps) { return std::clamp(1e14 * eps, 1e5, 1e7); }
+
+CaseData make_case_data(const AeroCase& c, double eps) {
   CaseData q{};
   q.mach = c.mach;
   q.beta = std::sqrt(1.0 - c.mach * c.mach);
@@ -280,13 +287,16 @@ CaseData make_case_data(const AeroCase& c) {
   {
     thread_local CaseData last{};
     thread_local bool filled = false;
-    if (!filled || last.mach != q.mach || last.k != q.k) {
-      make_log_terms(q);
+    const double log_cut = log_cut_for(eps);
+    if (!filled || last.mach != q.mach || last.k != q.k || last.log_cut != log_cut) {
+      make_log_terms(q, log_cut);
+      q.log_cut = log_cut;
       last = q;
       filled = true;
     } else {
       std::copy(std::begin(last.log_coef), std::end(last.log_coef), std::begin(q.log_coef));
       q.log_terms = last.log_terms;
+      q.log_cut = log_cut;
     }
   }
   const double kh = q.k * q.h;
@@ -598,6 +608,25 @@ template <typename V>
   std::memcpy(values, &v, sizeof v);
 }
 
+// The largest delta^2 of the whole block (all kLanes, whatever the vector
+// length): the truncation of the series below is chosen from it, so that a
+// lane's value does not depend on which lanes share its vector.
+inline double block_max_delta2(const BlockBase& block) {
+  double largest = 0.0;
+  for (int l = 0; l < kLanes; ++l) largest = std::max(largest, block.delta[l] * block.delta[l]);
+  return largest;
+}
+
+// Is any lane of a 0/1 mask set? (The order of the sum does not matter: its
+// terms are 0 and 1.)
+template <typename V>
+[[gnu::always_inline]] inline bool any_lane(const V& mask) {
+  constexpr int lanes = sizeof(V) / sizeof(double);
+  double sum = 0.0;
+  for (int l = 0; l < lanes; ++l) sum += mask[l];
+  return sum != 0.0;
+}
+
 // The families' phase-free parts at lanes [offset, offset + L) of a block
 // whose deltas are set (docs/theory/smith-subsonic.md sec. 2): u, the series
 // T_n(delta), Li_p(u) / u and the shift factor. Li_p comes from its power
@@ -611,8 +640,7 @@ template <int L>
   Lanes delta;
   load_lanes(delta, block.delta + offset);
   const bool downstream = delta[0] > 0.0;
-  double max_delta2 = 0.0;
-  for (int l = 0; l < L; ++l) max_delta2 = std::max(max_delta2, delta[l] * delta[l]);
+  const double max_delta2 = block_max_delta2(block);
   const PolylogTable& table = polylog_table();
   for (int f = 0; f < 2; ++f) {
     const double sgn = f == 0 ? 1.0 : -1.0;
@@ -663,20 +691,26 @@ template <int L>
     for (int l = 0; l < L; ++l) (u2[l] < 0.25 ? any_series : any_expansion) = true;
     Lanes series_r[kTailOrder + 1] = {}, series_i[kTailOrder + 1] = {};
     if (any_series) {
-      // sum_{j>=1} u^(j-1) j^-p, p = 1..kTailOrder (p = 1: -log(1 - u) / u)
-      double largest = 0.0;  // max |u|^2 of the lanes that use the series
-      for (int l = 0; l < L; ++l)
-        if (u2[l] < 0.25) largest = std::max(largest, u2[l]);
-      Lanes power_r = Lanes{} + 1.0, power_i{};
-      double power2 = 1.0;
+      // sum_{j>=1} u^(j-1) j^-p, p = 1..kTailOrder (p = 1: -log(1 - u) / u).
+      // Each lane stops on its own (a lane's sum must not depend on the
+      // others: the lanes are grouped by 8, 4 or 2 by the instruction set).
+      Lanes active;  // 1 while the lane sums, else 0 (set lane by lane: GCC 12
+                     // fails on these masks in the AVX-512 version)
+      for (int l = 0; l < L; ++l) active[l] = u2[l] < 0.25 ? 1.0 : 0.0;
+      Lanes power_r = Lanes{} + 1.0, power_i{}, power2 = Lanes{} + 1.0;
       for (int j = 1; j <= kSeriesTerms; ++j) {
         for (int p = 1; p <= kTailOrder; ++p) {
-          series_r[p] += table.inverse_power[j][p - 1] * power_r;
-          series_i[p] += table.inverse_power[j][p - 1] * power_i;
+          const Lanes add_r = table.inverse_power[j][p - 1] * power_r;
+          const Lanes add_i = table.inverse_power[j][p - 1] * power_i;
+          series_r[p] += active * add_r;
+          series_i[p] += active * add_i;
         }
-        // The largest term left, |u|^j / j, is below 1e-16.
-        power2 *= largest;
-        if (power2 * table.inverse_power[j][0] * table.inverse_power[j][0] < 1e-32) break;
+        // The lane's largest term left, |u|^j / j, is below 1e-16.
+        power2 *= u2;
+        const double inv2 = table.inverse_power[j][0] * table.inverse_power[j][0];
+        for (int l = 0; l < L; ++l)
+          if (power2[l] * inv2 < 1e-32) active[l] = 0.0;
+        if (!any_lane(active)) break;
         const Lanes nr = power_r * u_r - power_i * u_i;
         power_i = power_r * u_i + power_i * u_r;
         power_r = nr;
@@ -709,27 +743,33 @@ template <int L>
         mp_r[n] = (mp_r[n - 1] * m_r - mp_i[n - 1] * m_i) * kInverse[n];
         mp_i[n] = (mp_r[n - 1] * m_i + mp_i[n - 1] * m_r) * kInverse[n];
       }
-      double m2_max = 0.0;
-      for (int l = 0; l < L; ++l)
-        if (u2[l] >= 0.25) m2_max = std::max(m2_max, m_r[l] * m_r[l] + m_i[l] * m_i[l]);
+      // Each lane stops on its own, as above.
+      Lanes active;  // 1 while the lane sums, else 0
+      for (int l = 0; l < L; ++l) active[l] = u2[l] >= 0.25 ? 1.0 : 0.0;
+      const Lanes m_abs2 = m_r * m_r + m_i * m_i;
       const Lanes m2_r = m_r * m_r - m_i * m_i, m2_i = 2.0 * m_r * m_i;
       Lanes power_r = m2_r * m_r - m2_i * m_i, power_i = m2_r * m_i + m2_i * m_r;  // m^3
-      double power2 = m2_max * m2_max * m2_max;
+      Lanes power2 = m_abs2 * m_abs2 * m_abs2;
       Lanes sums_r[kTailOrder + 1] = {}, sums_i[kTailOrder + 1] = {};
       for (int i = 0; i < PolylogTable::kTerms; ++i) {
         Lanes term_r = power_r, term_i = power_i;
         for (int p = 2; p <= kTailOrder; ++p) {
-          sums_r[p] += table.coef[p - 2][i] * term_r;
-          sums_i[p] += table.coef[p - 2][i] * term_i;
+          const Lanes add_r = table.coef[p - 2][i] * term_r;
+          const Lanes add_i = table.coef[p - 2][i] * term_i;
+          sums_r[p] += active * add_r;
+          sums_i[p] += active * add_i;
           const Lanes nr = term_r * m_r - term_i * m_i;
           term_i = term_r * m_i + term_i * m_r;
           term_r = nr;
         }
-        if (table.coef[0][i] * table.coef[0][i] * power2 < 1e-32) break;
+        const double coef2 = table.coef[0][i] * table.coef[0][i];
+        for (int l = 0; l < L; ++l)
+          if (coef2 * power2[l] < 1e-32) active[l] = 0.0;
+        if (!any_lane(active)) break;
         const Lanes nr = power_r * m2_r - power_i * m2_i;
         power_i = power_r * m2_i + power_i * m2_r;
         power_r = nr;
-        power2 *= m2_max * m2_max;
+        power2 *= m_abs2 * m_abs2;
       }
       for (int p = 2; p <= kTailOrder; ++p) {
         Lanes li_pr{}, li_pi{};
@@ -789,8 +829,7 @@ template <int L>
   Lanes delta;
   load_lanes(delta, block.delta + offset);
   const bool downstream = delta[0] > 0.0;
-  double max_delta2 = 0.0;
-  for (int l = 0; l < L; ++l) max_delta2 = std::max(max_delta2, delta[l] * delta[l]);
+  const double max_delta2 = block_max_delta2(block);
   Lanes delta_power[kTaylorTerms];
   delta_power[0] = Lanes{} + 1.0;
   for (int d = 1; d < kTaylorTerms; ++d) delta_power[d] = delta_power[d - 1] * delta;
@@ -800,10 +839,20 @@ template <int L>
   // The reference terms of a family are prefactor u^j' sum_p coef[p] / (j' + 1)^p,
   // u = exp(i sgn 2 pi delta / w), and their sum is prefactor sum_p coef[p] Li_p(u) / u.
   const double* c_family = q.family_c;
+  const Lanes zero{}, one = zero + 1.0;
+  constexpr double kLargestReference2 = 1e8;  // |first reference term|^2 / |coefficients|^2
   Lanes closed_r{}, closed_i{}, rem_r{}, rem_i{};
   Lanes fam_ur[2] = {}, fam_ui[2] = {}, coef_r[2][kTailOrder + 1] = {},
         coef_i[2][kTailOrder + 1] = {};
   Lanes prefactor_r[2] = {}, prefactor_i[2] = {};
+  // Per lane and family: are the reference terms subtracted? Their largest,
+  // the first, is |prefactor| times the coefficients; near M = 1 at high k
+  // the shift makes it grow like exp(h M^2 k e delta / (beta |z|^2)) (the
+  // large-|s| expansion is poor for the modes below cut-on), and subtracting
+  // terms of 1e8 and more from the mode sum and adding them back in closed
+  // form would leave only the noise of their rounding. Those lanes sum the
+  // modes directly: there |u| is small, so the plain sum converges fast.
+  Lanes use_ref[2] = {};
   for (int f = 0; f < 2; ++f) {
     const double sgn = f == 0 ? 1.0 : -1.0;
     const int side = (f == 0) == downstream ? 0 : 1;  // rho = +1 (w = zbar) or -1 (w = z)
@@ -840,13 +889,17 @@ template <int L>
               turn * turn * std::norm(inv_w) * max_delta2, er, ei);
     prefactor_r[f] = er * shift_r - ei * shift_i;
     prefactor_i[f] = er * shift_i + ei * shift_r;
+    const Lanes prefactor2 = prefactor_r[f] * prefactor_r[f] + prefactor_i[f] * prefactor_i[f];
+    use_ref[f] = prefactor2 < kLargestReference2 ? one : zero;
     Lanes sum_r{}, sum_i{};
     for (int p = 0; p <= kTailOrder; ++p) {
       sum_r += coef_r[f][p] * li_r[p] - coef_i[f][p] * li_i[p];
       sum_i += coef_r[f][p] * li_i[p] + coef_i[f][p] * li_r[p];
     }
-    closed_r += prefactor_r[f] * sum_r - prefactor_i[f] * sum_i;
-    closed_i += prefactor_r[f] * sum_i + prefactor_i[f] * sum_r;
+    const Lanes add_r = prefactor_r[f] * sum_r - prefactor_i[f] * sum_i;
+    const Lanes add_i = prefactor_r[f] * sum_i + prefactor_i[f] * sum_r;
+    closed_r += use_ref[f] > 0.0 ? add_r : zero;
+    closed_i += use_ref[f] > 0.0 ? add_i : zero;
   }
   if (downstream) {
     const double wr = q.wake_residue.real(), wi = q.wake_residue.imag();
@@ -857,13 +910,14 @@ template <int L>
     closed_i += wr * phase_i + wi * phase_r;
   }
   const double eps2 = eps * eps;
-  constexpr double kTailPower = kTailOrder;
-  const Lanes zero{}, one = zero + 1.0;
   for (int side = 0; side < 2; ++side) {  // the family
     const Lanes ur = fam_ur[side], ui = fam_ui[side];
     const Lanes* cr = coef_r[side];
     const Lanes* ci = coef_i[side];
     const Lanes ratio2 = ur * ur + ui * ui;
+    // Terms decay like u^j / j^tail_power: j^-(kTailOrder + 1) with the
+    // reference terms subtracted, j^0 without.
+    const Lanes tail_power = use_ref[side] > 0.0 ? zero + static_cast<double>(kTailOrder) : zero;
     Lanes ref_r{}, ref_i{}, last_r{}, last_i{}, sum_r{}, sum_i{}, count{}, small_in_row{};
     Lanes running = one;
     // exp(i ref_alpha delta) of successive reference terms is geometric with
@@ -941,8 +995,9 @@ template <int L>
           pr = cr[p] + inv * pr;
           pi = ci[p] + inv * pi;
         }
-        term_r -= pr * ref_r - pi * ref_i;
-        term_i -= pr * ref_i + pi * ref_r;
+        const Lanes sub_r = pr * ref_r - pi * ref_i, sub_i = pr * ref_i + pi * ref_r;
+        term_r -= use_ref[side] > 0.0 ? sub_r : zero;
+        term_i -= use_ref[side] > 0.0 ? sub_i : zero;
       }
       // Lanes that have converged keep their sums.
       sum_r += running * term_r;
@@ -955,7 +1010,7 @@ template <int L>
       const double s = q.sigma0 + kTwoPi * static_cast<double>(j);
       const bool beyond_cut_on = side == 0 ? s > q.cut_on_hi : s < q.cut_on_lo;
       if (beyond_cut_on && n >= 2) {
-        const double weight = kTailPower / static_cast<double>(n + 1);
+        const Lanes weight = tail_power / static_cast<double>(n + 1);
         const Lanes term2 = term_r * term_r + term_i * term_i;
         const Lanes dr = 1.0 - ur + weight * ur;
         const Lanes di = weight * ui - ui;
@@ -978,7 +1033,7 @@ template <int L>
     }
     // Estimate of the rest: exact to leading order for u^j / j^(kTailOrder + 1),
     // last u / (1 - u + kTailOrder u / count).
-    const Lanes weight = kTailPower / count;
+    const Lanes weight = tail_power / count;
     const Lanes den_r = 1.0 - ur + weight * ur, den_i = weight * ui - ui;
     const Lanes num_r = last_r * ur - last_i * ui, num_i = last_r * ui + last_i * ur;
     const Lanes den2 = den_r * den_r + den_i * den_i;
@@ -1241,18 +1296,29 @@ template <int L>
     Lanes* const y_r = reinterpret_cast<Lanes*>(y_store_r);
     Lanes* const y_i = reinterpret_cast<Lanes*>(y_store_i);
     for (int i = n - 1; i >= 0; --i) {
-      Lanes sum_r{}, sum_i{};
+      // Eight partial sums, one per position modulo 8, whatever the vector
+      // length (kGroup vectors of L lanes), added in a fixed tree: the
+      // rounding is the same on every instruction set.
+      constexpr int kGroup = kLanes / L;
+      Lanes sum_r[kGroup] = {}, sum_i[kGroup] = {};
       const Lanes* a_r = re + i * width;
       const Lanes* a_i = im + i * width;
-      for (int v = i / L; v < width; ++v) {
-        sum_r += a_r[v] * y_r[v] - a_i[v] * y_i[v];
-        sum_i += a_r[v] * y_i[v] + a_i[v] * y_r[v];
+      for (int v = i / kLanes * kGroup; v < width; v += kGroup) {
+        for (int g = 0; g < kGroup; ++g) {
+          sum_r[g] += a_r[v + g] * y_r[v + g] - a_i[v + g] * y_i[v + g];
+          sum_i[g] += a_r[v + g] * y_i[v + g] + a_i[v + g] * y_r[v + g];
+        }
       }
-      double x_r = flat_r[at(i, c)], x_i = flat_i[at(i, c)];
-      for (int l = 0; l < L; ++l) {
-        x_r -= sum_r[l];
-        x_i -= sum_i[l];
+      double part_r[kLanes], part_i[kLanes];
+      std::memcpy(part_r, sum_r, sizeof part_r);
+      std::memcpy(part_i, sum_i, sizeof part_i);
+      for (int half = kLanes / 2; half >= 1; half /= 2) {
+        for (int l = 0; l < half; ++l) {
+          part_r[l] += part_r[l + half];
+          part_i[l] += part_i[l + half];
+        }
       }
+      const double x_r = flat_r[at(i, c)] - part_r[0], x_i = flat_i[at(i, c)] - part_i[0];
       const double d_r = flat_r[at(i, i)], d_i = flat_i[at(i, i)];
       const double d2 = d_r * d_r + d_i * d_i;
       const double value_r = (x_r * d_r + x_i * d_i) / d2;
@@ -1428,11 +1494,12 @@ class KernelInterpolant {
   // its other phases (the framework evaluates the phases of a strip together).
   static std::vector<BlockBase>& strip_blocks(const CaseData& q, double sign, double lo) {
     struct Entry {
-      std::array<double, 6> key;
+      std::array<double, 7> key;
       std::vector<BlockBase> bases;
     };
     thread_local std::vector<Entry> cache;
-    const std::array<double, 6> key = {q.mach, q.k, q.e, q.h, sign, lo};
+    // Everything the blocks depend on (the singular part through the log terms).
+    const std::array<double, 7> key = {q.mach, q.k, q.e, q.h, sign, lo, q.log_cut};
     for (Entry& e : cache)
       if (e.key == key) return e.bases;
     constexpr std::size_t kEntries = 4;
@@ -1577,7 +1644,7 @@ const char* SmithCascade::instruction_set() {
 }
 
 SmithCascade::TailExpansion SmithCascade::tail_expansion(const AeroCase& c, int rho) {
-  const CaseData q = make_case_data(c);
+  const CaseData q = make_case_data(c, 1e-7);
   TailExpansion out;
   const int side = rho > 0 ? 0 : 1;
   for (int n = 0; n < kTailOrder + 2; ++n) out.pole[n] = q.tail_p[side][n];
@@ -1586,7 +1653,7 @@ SmithCascade::TailExpansion SmithCascade::tail_expansion(const AeroCase& c, int 
 }
 
 std::complex<double> SmithCascade::kernel(const AeroCase& c, double delta, double eps) {
-  const CaseData q = make_case_data(c);
+  const CaseData q = make_case_data(c, eps);
   ModeTable modes(q);
   const cd kr = kernel_smooth(q, modes, delta, eps, 10000000);
   return kr + singular_kernel(q, delta);
@@ -1608,6 +1675,15 @@ std::string SmithCascade::check(const AeroCase& c) {
     return "stagger_rad = " + format_number(c.stagger_rad) +
            " outside (-pi/2, pi/2) of smith_subsonic";
   }
+  const double image_distance =
+      std::sqrt(1.0 - c.mach * c.mach) * 2.0 * c.gap_chord * std::cos(c.stagger_rad);
+  if (image_distance < kMinImageDistance) {
+    return "gap_chord = " + format_number(c.gap_chord) +
+           ", stagger_rad = " + format_number(c.stagger_rad) +
+           " at mach = " + format_number(c.mach) +
+           ": the neighbour's image distance sqrt(1 - M^2) 2 (s/c) cos(stagger) = " +
+           format_number(image_distance) + " semichords is outside [0.075, inf) of smith_subsonic";
+  }
   if (!fin(c.ibpa_rad)) return "ibpa_rad = " + format_number(c.ibpa_rad) + " is not finite";
   if (!fin(c.pivot)) return "pivot = " + format_number(c.pivot) + " is not finite";
   return {};
@@ -1616,7 +1692,7 @@ std::string SmithCascade::check(const AeroCase& c) {
 std::vector<double> SmithCascade::resonant_ibpa_rad(const AeroCase& c) {
   std::vector<double> out;
   if (c.mach <= 0.0) return out;
-  const CaseData q = make_case_data(c);
+  const CaseData q = make_case_data(c, 1e-7);
   for (double s : {q.cut_on_lo, q.cut_on_hi}) {
     double r = std::fmod(s + kPi, kTwoPi);
     if (r < 0.0) r += kTwoPi;
@@ -1653,13 +1729,14 @@ struct SingularPart {
 
 const SingularPart& singular_part(const CaseData& q, const SmithCascade::Grid& grid) {
   struct Cache {
-    double mach = -1.0, k = -1.0;
+    double mach = -1.0, k = -1.0, log_cut = 0.0;
     std::map<int, SingularPart> by_points;
   };
   thread_local Cache cache;
-  if (cache.mach != q.mach || cache.k != q.k) {
+  if (cache.mach != q.mach || cache.k != q.k || cache.log_cut != q.log_cut) {
     cache.mach = q.mach;
     cache.k = q.k;
+    cache.log_cut = q.log_cut;
     cache.by_points.clear();
   }
   auto [it, fresh] = cache.by_points.try_emplace(grid.n);
@@ -1692,7 +1769,7 @@ struct SmithCascade::Kernels {
   ModeTable modes;
   KernelInterpolant downstream, upstream;
   Kernels(const AeroCase& c, double lo, double eps, long max_modes)
-      : q(make_case_data(c)),
+      : q(make_case_data(c, eps)),
         modes(q),
         downstream(q, modes, 1.0, lo, eps, max_modes),
         upstream(q, modes, -1.0, lo, eps, max_modes) {}
@@ -1852,6 +1929,27 @@ AeroCoefficients SmithCascade::evaluate_unflagged(const AeroCase& c, std::vector
   throw ConvergenceError("smith_subsonic: tolerance " + format_number(options_.tolerance) +
                          " not reached with " + std::to_string(grids_.back().n) +
                          " chordwise points (raise max_points or tolerance)");
+}
+
+AeroCoefficients SmithCascade::evaluate_at_level(const AeroCase& c, int points) const {
+  const std::string problem = check(c);
+  if (!problem.empty()) throw DomainError(problem);
+  for (std::size_t index = 0; index < grids_.size(); ++index) {
+    if (grids_[index].n != points) continue;
+    double lo = closest_node_difference_[index];
+    if (grids_[index].n <= 32) lo = covered_by_small_grids_;
+    const Kernels kernels(c, 0.5 * lo, 0.1 * options_.tolerance, options_.max_modes);
+    const Solution sol = solve(c, grids_[index], kernels);
+    AeroCoefficients out;
+    out.l_hh = sol.l_hh;
+    out.l_ha = sol.l_ha;
+    out.l_ah = sol.l_ah;
+    out.l_aa = sol.l_aa;
+    out.error_estimate = 0.0;
+    return out;
+  }
+  throw DomainError("smith_subsonic: " + std::to_string(points) +
+                    " chordwise points is not a level of the ladder up to max_points");
 }
 
 AeroCoefficients SmithCascade::evaluate(const AeroCase& c) const {

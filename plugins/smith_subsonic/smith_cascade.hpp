@@ -19,14 +19,19 @@ struct SmithOptions {
   /// Cases closer than this to an acoustic resonance (radians of
   /// interblade phase angle) are flagged AeroStatus::near_resonance.
   double near_resonance_rad = 1e-3;
-  /// Upper bound on the number of chordwise collocation points.
-  int max_points = 64;
+  /// Upper bound on the number of chordwise collocation points (the high-k
+  /// cases near M = 1 need 96-128).
+  int max_points = 128;
   /// Upper bound on the acoustic modes summed per family and kernel point.
   int max_modes = 100000;
 };
 
 /// Lowest reduced frequency accepted: the eq. 8 coefficients scale as 1/k^2.
 inline constexpr double kMinReducedFrequency = 1e-4;
+/// Smallest distance beta h = sqrt(1 - M^2) 2 (s/c) cos(stagger), in
+/// semichords, of the neighbouring blade's Prandtl-Glauert image from the
+/// chord: closer images need more than 128 collocation points.
+inline constexpr double kMinImageDistance = 0.075;
 
 class SmithCascade {
  public:
@@ -39,6 +44,11 @@ class SmithCascade {
   /// Thread-safe. Throws DomainError (check() not empty) or
   /// ConvergenceError (tolerance not reached within max_points).
   AeroCoefficients evaluate(const AeroCase& c) const;
+
+  /// The four coefficients of the collocation system with `points` chordwise
+  /// points (a level of the ladder up to max_points), without the ladder's
+  /// error control: for convergence studies. error_estimate is 0.
+  AeroCoefficients evaluate_at_level(const AeroCase& c, int points) const;
 
   /// Pressure jump per unit plunge h/b and per unit pitch at `points`
   /// equally spaced stations strictly inside the chord.

@@ -51,14 +51,16 @@ PluginDescriptor make_descriptor() {
   return PluginDescriptor{
       "smith_subsonic",
       PluginKind::aero_model,
-      "1.1.0",
-      "Linearised subsonic flat-plate cascade in plunge and pitch (Smith 1972, ARC R&M 3709)",
+      "1.2.0",
+      "Linearised subsonic flat-plate cascade in plunge and pitch (Smith 1972, ARC R&M 3709); "
+      "domain: 0 <= M < 1, k >= 1e-4, |stagger| < 90 deg, and the neighbour's Prandtl-Glauert "
+      "image at least 0.075 semichords from the chord: sqrt(1 - M^2) 2 (s/c) cos(stagger) >= 0.075",
       {make_spec("tolerance", ParameterType::real, "1", 1e-6, 1e-12, 1e-2,
                  "target relative accuracy of the four coefficients"),
        make_spec("resonance_margin", ParameterType::real, "rad", 1e-3, 0.0, 1.0,
                  "interblade phase distance from an acoustic resonance below which the status "
                  "is near_resonance"),
-       make_spec("max_points", ParameterType::integer, "1", std::int64_t{64}, 12, 128,
+       make_spec("max_points", ParameterType::integer, "1", std::int64_t{128}, 12, 128,
                  "upper bound on the chordwise collocation points"),
        make_spec("max_modes", ParameterType::integer, "1", std::int64_t{100000}, 100, 10000000,
                  "upper bound on the acoustic modes summed per kernel point and family")}};

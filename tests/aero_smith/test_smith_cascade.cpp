@@ -198,6 +198,15 @@ TEST(SmithDomain, ChecksNameTheParameter) {
     EXPECT_NE(message.find(bad.name), std::string::npos) << message;
     EXPECT_THROW(cascade.evaluate(bad.c), astromic::DomainError);
   }
+  // A dense, highly staggered cascade near M = 1: the neighbour's image is
+  // 0.064 semichords from the chord (limit 0.075), a domain error, not a
+  // convergence failure.
+  const AeroCase dense = make_case(0.95, 0.5, 0.3, 70.0, 1.0);
+  const std::string dense_message = SmithCascade::check(dense);
+  EXPECT_NE(dense_message.find("gap_chord"), std::string::npos) << dense_message;
+  EXPECT_NE(dense_message.find("0.075"), std::string::npos) << dense_message;
+  EXPECT_THROW(cascade.evaluate(dense), astromic::DomainError);
+  EXPECT_TRUE(SmithCascade::check(make_case(0.93, 0.5, 0.3, 70.0, 1.0)).empty());
   SmithOptions tight;
   tight.tolerance = 1e-13;
   tight.max_points = 12;
@@ -205,14 +214,46 @@ TEST(SmithDomain, ChecksNameTheParameter) {
                astromic::ConvergenceError);
 }
 
+// High reduced frequency near M = 1 (M 0.95, k 1.86: k/beta^2 = 19): the
+// upstream acoustic wave has about 37 radians per semichord, and the
+// reference terms of the closed-form tail reach 1e8 at the trailing edge.
+// Every phase must converge at the default options (it threw
+// ConvergenceError at 64 points before the plain mode sum took over where
+// the reference terms are large). Independent checks: the fixed levels of
+// 96 and 128 points at a tighter kernel accuracy agree to the tolerance
+// (convergence in the collocation count), the result is within its error
+// estimate of the 128-point level, and mirror symmetry holds.
+TEST(SmithConvergence, HighFrequencyNearSonicCascadeConverges) {
+  const SmithCascade cascade;
+  SmithOptions fine_options;
+  fine_options.tolerance = 1e-8;
+  const SmithCascade fine(fine_options);
+  for (double sigma : {-2.5, 0.0, 1.1, 2.9}) {
+    const AeroCase c = make_case(0.95, 1.86, 1.53, 22.9, sigma);
+    AeroCoefficients a;
+    ASSERT_NO_THROW(a = cascade.evaluate(c)) << "sigma=" << sigma;
+    const double scale = smith_test::max_abs(smith_test::from(a));
+    EXPECT_LE(a.error_estimate, 1e-6 * scale * 1.0000001);
+    const auto level96 = fine.evaluate_at_level(c, 96);
+    const auto level128 = fine.evaluate_at_level(c, 128);
+    EXPECT_LT(smith_test::max_diff(smith_test::from(level96), smith_test::from(level128)),
+              1e-6 * scale)
+        << "sigma=" << sigma;
+    EXPECT_LT(smith_test::max_diff(smith_test::from(a), smith_test::from(level128)),
+              a.error_estimate)
+        << "sigma=" << sigma;
+    const auto mirror = cascade.evaluate(make_case(0.95, 1.86, 1.53, -22.9, -sigma));
+    EXPECT_LT(smith_test::max_diff(smith_test::from(a), smith_test::from(mirror)),
+              a.error_estimate + mirror.error_estimate)
+        << "sigma=" << sigma;
+  }
+}
+
 // Halving the tolerance changes the result by less than the error estimate
 // reported at the looser tolerance, over a coarse grid of the domain; and the
 // estimate bounds the true error, taken from a far tighter solution (1e-9),
-// which checks the geometric extrapolation that lets a grid stop early. Known
-// limit (docs/theory/smith-subsonic.md): M = 0.95 with s/c = 0.3 at 70 deg
-// stagger puts the neighbour's Prandtl-Glauert image 0.06 semichords from
-// the chord and does not reach 1e-6 within 128 points, so the grid stops at
-// M = 0.9 and s/c = 0.5.
+// which checks the error control. The grid stops at M = 0.9 and s/c = 0.5
+// (the near-sonic cases have their own test above).
 TEST(SmithConvergence, ErrorEstimateBoundsTheChange) {
   SmithOptions loose_options, tight_options;
   loose_options.tolerance = 1e-6;

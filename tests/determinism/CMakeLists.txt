@@ -1,0 +1,16 @@
+# Results must be the same bytes for any thread count and instruction set
+# (docs/architecture.md, Threads): the CLI runs one config with 1, 3 and 5
+# threads and with ASTROMIC_SIMD=avx2 and =baseline, and compares results.json.
+# The subsonic-only case: the NASA fan at a lower rotor speed, all strips
+# through smith_subsonic, alternately mistuned (all 28 phases per strip, so
+# the strips are split across the threads).
+add_test(NAME results_identical_for_threads_and_instruction_sets_subsonic
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/same_results.sh $<TARGET_FILE:astromic>
+          ${CMAKE_SOURCE_DIR}/configs/nasa_fan/alternate_mistuned_design_point.toml
+          ${CMAKE_CURRENT_BINARY_DIR}/subsonic
+          --set operating_point.rotor_speed_rad_s=250 --set aero.transonic_rule=false)
+set_tests_properties(results_identical_for_threads_and_instruction_sets_subsonic
+  PROPERTIES TIMEOUT 300)
+# The design point (configs/nasa_fan/tuned_design_point.toml) also runs
+# adamczyk_goldstein, whose results depend on the thread count (its per-thread
+# cache of the phase-free parts); it is added here once that is fixed.

@@ -258,9 +258,14 @@ void make_log_terms(CaseData& q, double log_cut) {
   }
 }
 
-// The largest log term kept, from the kernel accuracy eps: its rounding
-// (log_cut * 1e-16) stays a hundredth of eps; at least 1e5, at most 1e7.
-double log_cut_for(double eps) { return std::clamp(1e14 * eps, 1e5, 1e7); }
+// The largest log term kept. 1e5 where k M / beta^2 <= 5 (the terms are few
+// and small there, and more would only cost time); above, from the kernel
+// accuracy eps, so that its rounding (log_cut * 1e-16) stays a hundredth of
+// eps: at least 1e5, at most 1e7.
+double log_cut_for(double eps, double mach, double k) {
+  if (k * mach <= 5.0 * (1.0 - mach * mach)) return 1e5;
+  return std::clamp(1e14 * eps, 1e5, 1e7);
+}
 
 CaseData make_case_data(const AeroCase& c, double eps) {
   CaseData q{};
@@ -287,7 +292,7 @@ CaseData make_case_data(const AeroCase& c, double eps) {
   {
     thread_local CaseData last{};
     thread_local bool filled = false;
-    const double log_cut = log_cut_for(eps);
+    const double log_cut = log_cut_for(eps, q.mach, q.k);
     if (!filled || last.mach != q.mach || last.k != q.k || last.log_cut != log_cut) {
       make_log_terms(q, log_cut);
       q.log_cut = log_cut;

@@ -19,6 +19,7 @@ add_library(astromic_framework STATIC
   analyses/campbell.cpp
   analyses/stability.cpp
   analyses/flutter_boundary.cpp
+  analyses/stability_map.cpp
   analyses/section_comparison.cpp)
 target_include_directories(astromic_framework PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -116,12 +116,12 @@ if bt and bt["boundary"]:
     rows.append(("Tuned design point (4267 rpm, M_ax 0.55) lies well inside the unstable region",
                  "tuned boundary at M_ax 0.55: %.0f rpm" % (flutter_speed * 60 / 2 / math.pi),
                  verdict(flutter_speed < design_speed)))
-    jumps = [p for p in bt["boundary"] if p.get("crossing") == "jump"]
+    switches = [p for p in bt["boundary"] if p.get("crossing") == "switch"]
     why = ""
-    if jumps:
-        causes = sorted({p["jump"].split("aerodynamics change at ")[-1] for p in jumps if "aerodynamics change at" in p.get("jump", "")})
-        why = "; %d of %d points are jumps of mu across zero where the transonic rule switches a strip (%s)" % (
-            len(jumps), len(bt["boundary"]), " / ".join(causes) or "cause not identified")
+    if switches:
+        why = "; %d of %d sustained-boundary points are set where the transonic rule switches a strip (%s)" % (
+            len(switches), len(bt["boundary"]),
+            " / ".join(sorted({p.get("detail", "").split(";")[0] for p in switches})))
     rows.append(("Tip relative Mach along the tuned boundary about 1.15",
                  "%.2f to %.2f (mean %.2f)%s" % (min(tips), max(tips), sum(tips) / len(tips), why),
                  verdict(abs(sum(tips) / len(tips) - 1.15) < 0.1)))
@@ -142,12 +142,75 @@ if bm and bm["boundary"]:
         even += sum(part[1::2]) > sum(part[0::2])
     rows.append(("Mistuned boundary's critical mode concentrated on the even (low-frequency) blades",
                  "%d of %d boundary points" % (even, len(bm["boundary"])), verdict(even == len(bm["boundary"]))))
+
+
+def onsets(run):
+    """Per axial Mach: the start of the first sustained interval entered by a
+    smooth root (kind onset), from the stability map."""
+    out = {}
+    for line in run.get("stability_lines", []):
+        for iv in line["unstable_intervals"]:
+            if iv["sustained"] and iv["kind"] == "onset":
+                out[round(line["axial_mach"], 6)] = iv["start"]
+                break
+    return out
+
+
+def first_any(run):
+    return {round(p["axial_mach"], 6): (p["first_unstable"], p["first_unstable_kind"]) for p in run["boundary"]}
+
+
+if bd and bd["boundary"]:
+    low = sorted((p for p in bd["boundary"] if 0.35 - 1e-9 <= p["axial_mach"] <= 0.45 + 1e-9),
+                 key=lambda p: p["axial_mach"])
+    text = ", ".join("M %.2f: %.1f rad/s (%s)" % (p["axial_mach"], p["rotor_speed_rad_s"], p["crossing"]) for p in low)
+    rows.append(("Damped rotor: sustained boundary monotonic over axial Mach 0.35-0.45 (issue 19)",
+                 text or "no boundary points there", verdict(len(low) >= 2 and monotone(low))))
 if bd and bt and bd["boundary"] and bt["boundary"]:
-    shifts = [speed_at(bd["boundary"], p["axial_mach"]) - p["rotor_speed_rad_s"] for p in bt["boundary"]]
-    shifts = [s for s in shifts if not math.isnan(s)]
+    tuned = {round(p["axial_mach"], 6): p for p in bt["boundary"]}
+    damped = {round(p["axial_mach"], 6): p for p in bd["boundary"]}
+    common = sorted(set(tuned) & set(damped))
+    shifts = [(m, damped[m]["rotor_speed_rad_s"] - tuned[m]["rotor_speed_rad_s"],
+               tuned[m]["crossing"], damped[m]["crossing"]) for m in common]
     rows.append(("Torsional damping ratio 0.002 is significantly stabilizing",
-                 "boundary moves by %s rad/s" % ", ".join("%+.0f" % s for s in shifts),
-                 verdict(bool(shifts) and min(shifts) > 0)))
+                 "sustained boundary to sustained boundary (tuned kind -> damped kind): %s rad/s" % (
+                     ", ".join("M %.2f %+.1f (%s -> %s)" % s for s in shifts) or "none"),
+                 verdict(bool(shifts) and min(s[1] for s in shifts) > 0)))
+for run, label in ((bt, "tuned"), (bm, "alternate mistuned"), (bd, "tuned damped")):
+    if run and run["boundary"]:
+        early = [p for p in run["boundary"] if p["first_unstable"] < p["rotor_speed_rad_s"] - 1e-9]
+        if early:
+            rows.append(("Instabilities before the sustained boundary (%s; not the paper's)" % label,
+                         "; ".join("M %.2f: %s at %.1f rad/s (width %.2f)" % (
+                             p["axial_mach"], p["first_unstable_kind"], p["first_unstable"], p["first_unstable_width"])
+                                   for p in early), "reported (stability map)"))
+
+# Converged beam basis beside the paper's 2-2-2 (issue 19 item 5).
+converged_rows = []
+basis = None
+for run in ("campbell", "tuned_design_point", "alternate_mistuned_design_point",
+            "flutter_boundary_tuned", "flutter_boundary_alternate_mistuned"):
+    a, b = load(run), load(run + "_converged")
+    if not a or not b:
+        continue
+    if run == "campbell":
+        for ma, mb in zip(a["campbell"]["modes"], b["campbell"]["modes"]):
+            converged_rows.append(("Campbell %s at 0 / %.0f rad/s (Hz)" % (ma["label"], a["campbell"]["rotor_speed_rad_s"][-1]),
+                                   "%.1f / %.1f" % (ma["frequency_hz"][0], ma["frequency_hz"][-1]),
+                                   "%.1f / %.1f (%s)" % (mb["frequency_hz"][0], mb["frequency_hz"][-1], mb["label"])))
+    elif "design_point" in run:
+        def dp(r):
+            ev = r["eigenvalues"]
+            unstable = [e for e in ev if e["mu_bar"] > 0]
+            return "max mu %.3g, %d unstable" % (max(e["mu_bar"] for e in ev), len(unstable))
+        converged_rows.append(("%s: least stable mu" % run.replace("_", " "), dp(a), dp(b)))
+    else:
+        ba = {round(p["axial_mach"], 6): p for p in a["boundary"]}
+        bb = {round(p["axial_mach"], 6): p for p in b["boundary"]}
+        for m in sorted(set(ba) | set(bb)):
+            fmt = lambda p: "%.1f rad/s (%s)" % (p["rotor_speed_rad_s"], p["crossing"]) if p else "none"
+            converged_rows.append(("%s: sustained boundary at M %.2f" % (run.replace("flutter_boundary_", "").replace("_", " "), m),
+                                   fmt(ba.get(m)), fmt(bb.get(m))))
 
 with open(os.path.join(out, "summary.md"), "w") as f:
     f.write("# Reproduction of Kaza & Kielb (1988)\n\n")
@@ -158,5 +221,12 @@ with open(os.path.join(out, "summary.md"), "w") as f:
     f.write("| paper's finding | astromic | verdict |\n|---|---|---|\n")
     for finding, ours, ok in rows:
         f.write("| %s | %s | %s |\n" % (finding, ours, ok))
+    if converged_rows:
+        f.write("\n## Converged beam basis beside the paper's 2-2-2\n\n")
+        f.write("The same runs with the beam basis of `scripts/reproduce-paper` (CONVERGED_BASIS, "
+                "chosen by the convergence study in `docs/validation.md`); runs in `runs/*_converged`.\n\n")
+        f.write("| quantity | 2-2-2 (paper) | converged basis |\n|---|---|---|\n")
+        for q, a, b in converged_rows:
+            f.write("| %s | %s | %s |\n" % (q, a, b))
     f.write("\nThe reasons for disagreements, where known, are in `docs/validation.md`.\n")
 print(open(os.path.join(out, "summary.md")).read())

@@ -1,12 +1,14 @@
-// Flutter boundary (Kaza & Kielb Fig. 6): for each axial Mach number the
-// rotor speed at which the least stable mode crosses mu_bar = 0 (or, with
-// sweep = "axial_mach", for each speed the Mach number), found by a scan
-// that brackets the first crossing and TOMS 748 inside the bracket.
+// Flutter boundary (Kaza & Kielb Fig. 6). Along each sweep line (rotor speed
+// at a fixed axial Mach number, or the transpose) the stability map gives
+// every interval with mu_bar > 0 and its kind (analyses/stability_map.hpp);
+// the boundary is then a definition: the start of the first sustained
+// interval, with the first instability of any kind beside it.
 #include <algorithm>
 #include <atomic>
 #include <boost/math/tools/toms748_solve.hpp>
 #include <cmath>
 #include <iomanip>
+#include <iostream>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -15,6 +17,7 @@
 
 #include "analyses/analysis.hpp"
 #include "analyses/cascade_modes.hpp"
+#include "analyses/stability_map.hpp"
 #include "model/parallel.hpp"
 #include "model/strip_flow.hpp"
 #include "plots/gnuplot.hpp"
@@ -25,218 +28,6 @@ namespace {
 
 constexpr double kRpmPerRadS = 60.0 / (2.0 * std::numbers::pi);
 
-struct Evaluation {
-  double mu_bar = 0.0;
-  CascadeMode critical;
-  std::vector<std::string> strip_theories;  ///< "theory at M x" per strip
-  std::vector<std::string> strip_rules;     ///< theory and transonic rule applied, per strip
-  std::vector<double> strip_span;
-};
-
-Evaluation least_stable(const model::Study& study, double rotor_speed_rad_s, double axial_mach,
-                        const CascadeModesSettings& settings) {
-  OperatingPoint op = study.operating_point.value_or(OperatingPoint{});
-  op.rotor_speed_rad_s = rotor_speed_rad_s;
-  op.axial_mach = axial_mach;
-  const CascadeModesResult r = cascade_modes(study, op, settings);
-  if (r.least_stable < 0)
-    throw DomainError("no mode of interest found (check [flutter_boundary] families)");
-  Evaluation e;
-  e.critical = r.modes[r.least_stable];
-  e.mu_bar = e.critical.summary.mu_bar;
-  for (const auto& strip : r.strips) {
-    std::ostringstream theory;
-    theory << strip.theory << " at M " << std::setprecision(4) << strip.mach_used;
-    e.strip_theories.push_back(theory.str());
-    e.strip_rules.push_back(strip.theory + " | " + strip.rule);
-  }
-  for (const auto& strip : r.strips) e.strip_span.push_back(strip.span_fraction);
-  return e;
-}
-
-// Where the least stable mu_bar jumps across zero, says so and names the
-// strips whose aerodynamic theory or transonic rule changes there (the rule
-// switches a strip from the subsonic theory at its upper limit to the
-// supersonic theory at its lower limit). A jump: the change across the final
-// bracket [a, b] is ten times what the slopes on either side (secants through
-// the two evaluations nearest the bracket on that side) explain.
-std::string describe_jump(const std::map<double, Evaluation>& seen, double a, double b) {
-  const auto ia = seen.find(a), ib = seen.find(b);
-  if (ia == seen.end() || ib == seen.end()) return "";
-  const Evaluation& below = ia->second;
-  const Evaluation& above = ib->second;
-  double slope = 0.0;
-  if (ia != seen.begin()) {
-    const auto left = std::prev(ia);
-    slope = std::max(slope, std::abs((below.mu_bar - left->second.mu_bar) / (a - left->first)));
-  }
-  if (const auto right = std::next(ib); right != seen.end())
-    slope = std::max(slope, std::abs((right->second.mu_bar - above.mu_bar) / (right->first - b)));
-  const double jump = above.mu_bar - below.mu_bar;
-  if (std::abs(jump) <= 10.0 * slope * (b - a) + 1e-7) return "";
-  std::ostringstream os;
-  os << "mu_bar jumps from " << results::format_number(below.mu_bar) << " to "
-     << results::format_number(above.mu_bar) << " across the crossing (not a smooth root)";
-  std::string changed;
-  for (std::size_t i = 0; i < below.strip_theories.size() && i < above.strip_theories.size(); ++i) {
-    if (below.strip_rules[i] == above.strip_rules[i]) continue;
-    std::ostringstream span;
-    span << std::setprecision(3) << below.strip_span[i];
-    changed += (changed.empty() ? "" : "; ") + std::string("span ") + span.str() + ": " +
-               below.strip_theories[i] + " -> " + above.strip_theories[i];
-  }
-  if (!changed.empty()) os << "; aerodynamics change at " << changed;
-  return os.str();
-}
-
-struct BoundaryPoint {
-  double fixed = 0.0;  ///< the swept-over quantity (Mach or speed)
-  bool found = false;
-  std::string note;
-  double rotor_speed_rad_s = 0.0;
-  double axial_mach = 0.0;
-  CascadeMode critical;
-  int evaluations = 0;
-  std::string jump;  ///< non-empty when mu_bar is discontinuous at the crossing
-};
-
-// Speeds (or axial Mach numbers) in (lo, hi) at which a strip's chordwise
-// Mach number passes 1: there the aerodynamics switch between the subsonic
-// and the supersonic theory and mu_bar may jump. Found by a scan and
-// bisection on the strip flow alone (no aerodynamics evaluated).
-std::vector<double> theory_switches(const model::Study& study, bool over_speed, double fixed,
-                                    double lo, double hi) {
-  if (!study.aero) return {};
-  OperatingPoint op = study.operating_point.value_or(OperatingPoint{});
-  auto at = [&](double x) {
-    OperatingPoint o = op;
-    o.rotor_speed_rad_s = over_speed ? x : fixed;
-    o.axial_mach = over_speed ? fixed : x;
-    return o;
-  };
-  const BladeMatrices blade = study.structure->assemble(at(0.5 * (lo + hi)), BladeModification{});
-  std::vector<double> out;
-  constexpr int kScan = 64;
-  for (const StripStation& strip : blade.strips) {
-    auto excess = [&](double x) { return model::strip_flow(strip, at(x)).chordwise_mach - 1.0; };
-    double x0 = lo, f0 = excess(lo);
-    for (int i = 1; i <= kScan; ++i) {
-      const double x1 = lo + (hi - lo) * i / kScan, f1 = excess(x1);
-      if ((f0 < 0.0) != (f1 < 0.0)) {
-        double a = x0, b = x1, fa = f0;
-        for (int it = 0; it < 60 && b - a > 1e-12 * std::abs(b); ++it) {
-          const double m = 0.5 * (a + b), fm = excess(m);
-          if ((fm < 0.0) == (fa < 0.0)) {
-            a = m;
-            fa = fm;
-          } else {
-            b = m;
-          }
-        }
-        out.push_back(0.5 * (a + b));
-      }
-      x0 = x1;
-      f0 = f1;
-    }
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
-BoundaryPoint find_crossing(const model::Study& study, bool over_speed, double fixed, double lo,
-                            double hi, int scan_points, double rel_tol,
-                            const CascadeModesSettings& settings) {
-  BoundaryPoint point;
-  point.fixed = fixed;
-  std::map<double, Evaluation> seen;
-  auto f = [&](double x) {
-    ++point.evaluations;
-    Evaluation e = over_speed ? least_stable(study, x, fixed, settings)
-                              : least_stable(study, fixed, x, settings);
-    seen[x] = e;
-    return e;
-  };
-  // A regular scan brackets the first crossing. Switches of theory inside
-  // that bracket are then probed with a tight pair of points around each
-  // (upper point first): a jump of mu_bar across zero there is found in two
-  // evaluations instead of a bisection. Like any scan, this may miss an
-  // unstable pocket narrower than the scan step.
-  std::vector<double> xs;
-  for (int i = 0; i < scan_points; ++i) xs.push_back(lo + (hi - lo) * i / (scan_points - 1));
-  const std::vector<double> switches = theory_switches(study, over_speed, fixed, lo, hi);
-  Evaluation previous = f(xs[0]);
-  if (previous.mu_bar > 0) {
-    point.note = "unstable already at the lower end of the search range";
-    return point;
-  }
-  for (std::size_t i = 1; i < xs.size(); ++i) {
-    const Evaluation current = f(xs[i]);
-    if (current.mu_bar > 0) {
-      double a0 = xs[i - 1], b0 = xs[i], fa = previous.mu_bar, fb = current.mu_bar;
-      for (double x_switch : switches) {
-        const double half_width = 0.25 * rel_tol * std::abs(x_switch);
-        const double below = x_switch - half_width, above = x_switch + half_width;
-        if (!(below > a0 && above < b0)) continue;
-        const double f_above = f(above).mu_bar;
-        if (f_above <= 0) {
-          a0 = above;
-          fa = f_above;
-          continue;
-        }
-        const double f_below = f(below).mu_bar;
-        if (f_below > 0) {
-          b0 = below;
-          fb = f_below;
-        } else {
-          a0 = below;
-          fa = f_below;
-          b0 = above;
-          fb = f_above;
-        }
-        break;
-      }
-      auto tolerance = [&](double a, double b) { return std::abs(b - a) <= rel_tol * std::abs(b); };
-      double a = a0, b = b0;
-      if (!tolerance(a0, b0)) {
-        std::uintmax_t max_iter = 60;
-        // |mu_bar| below 1e-7 is beneath what the aerodynamic tolerance
-        // resolves: treat it as the root (TOMS 748 stops on an exact zero
-        // instead of polishing mu_bar to rounding level).
-        std::tie(a, b) = boost::math::tools::toms748_solve(
-            [&](double x) {
-              const double mu = f(x).mu_bar;
-              return std::abs(mu) < 1e-7 ? 0.0 : mu;
-            },
-            a0, b0, fa, fb, tolerance, max_iter);
-        if (max_iter >= 60) {
-          throw ConvergenceError("flutter boundary: root finder did not converge at " +
-                                 std::to_string(fixed));
-        }
-      }
-      point.jump = describe_jump(seen, a, b);
-      // A jump has no root to check: report the first unstable point; a
-      // smooth crossing is reported at the end of the final bracket (within
-      // the tolerance of the root) with the smaller |mu_bar|.
-      auto at_point = [&](double x) {  // TOMS 748 returns evaluated ends
-        const auto known = seen.find(x);
-        return known != seen.end() ? known->second : f(x);
-      };
-      const Evaluation end_a = at_point(a), end_b = at_point(b);
-      const bool a_closer = std::abs(end_a.mu_bar) <= std::abs(end_b.mu_bar);
-      const double x = point.jump.empty() && a_closer ? a : b;
-      const Evaluation& at = x == a ? end_a : end_b;
-      point.found = true;
-      point.critical = at.critical;
-      point.rotor_speed_rad_s = over_speed ? x : fixed;
-      point.axial_mach = over_speed ? fixed : x;
-      return point;
-    }
-    previous = current;
-  }
-  point.note = "stable over the whole search range";
-  return point;
-}
-
 std::vector<double> list_or_range(const ParameterSet& p, const std::string& list_key,
                                   const std::string& prefix) {
   if (p.has(list_key)) return p.get_real_array(list_key);
@@ -245,6 +36,91 @@ std::vector<double> list_or_range(const ParameterSet& p, const std::string& list
   std::vector<double> out;
   for (int i = 0; i < n; ++i) out.push_back(n == 1 ? start : start + (stop - start) * i / (n - 1));
   return out;
+}
+
+std::string csv_number(double v) { return results::format_number(v); }
+
+std::string participation_text(const std::vector<double>& p) {
+  std::string out;
+  for (double v : p) out += (out.empty() ? "" : " ") + results::format_number(v);
+  return out;
+}
+
+results::Json mode_json(const CascadeMode& m) {
+  results::Json j = results::Json::object();
+  j.set("ibpa_deg", m.summary.ibpa_deg);
+  j.set("family", to_string(m.summary.family));
+  j.set("frequency_hz", m.summary.frequency_hz);
+  j.set("mu_bar", m.summary.mu_bar);
+  j.set("damping_ratio", m.summary.damping_ratio);
+  j.set("blade_participation", results::Json::numbers(m.summary.blade_participation));
+  return j;
+}
+
+// The V-g / V-f plot of one line: mu_bar, damping ratio and frequency of the
+// least stable modes along x, the unstable intervals shaded.
+void plot_line(AnalysisRun& run, const LineMap& line, std::size_t index, bool over_speed) {
+  const std::string stem = "vg_line" + std::to_string(index + 1);
+  // One data block per mode (phase and family), so gnuplot draws each mode's
+  // own curve; points where it is not among the least stable are left out.
+  std::map<std::pair<int, std::string>, std::vector<std::tuple<double, double, double, double>>>
+      by_mode;
+  for (const auto& s : line.samples) {
+    for (const auto& m : s.least_stable) {
+      by_mode[{m.summary.ibpa_index, to_string(m.summary.family)}].emplace_back(
+          over_speed ? s.x * kRpmPerRadS : s.x, m.summary.mu_bar, m.summary.damping_ratio,
+          m.summary.frequency_hz);
+    }
+  }
+  std::ostringstream data, envelope;
+  std::vector<std::string> titles;
+  for (const auto& [key, points] : by_mode) {
+    std::ostringstream title;
+    title << key.second << " r=" << key.first;
+    titles.push_back(title.str());
+    for (const auto& [x, mu, zeta, f] : points)
+      data << csv_number(x) << " " << csv_number(mu) << " " << csv_number(zeta) << " "
+           << csv_number(f) << "\n";
+    data << "\n\n";
+  }
+  for (const auto& s : line.samples)
+    envelope << csv_number(over_speed ? s.x * kRpmPerRadS : s.x) << " " << csv_number(s.mu_bar)
+             << " " << csv_number(s.critical.summary.frequency_hz) << "\n";
+  run.out.write_text(stem + ".dat", data.str());
+  run.out.write_text(stem + "_least_stable.dat", envelope.str());
+  std::ostringstream body;
+  std::ostringstream fixed;
+  fixed << (over_speed ? "axial Mach " : "rotor speed ") << line.fixed
+        << (over_speed ? "" : " rad/s");
+  const std::string xlabel = over_speed ? "rotor speed (rev/min)" : "axial Mach number";
+  body << "set multiplot layout 2,1 title "
+       << plots::quoted("V-g / V-f: " + run.study.name + ", " + fixed.str() + " (shaded: mu > 0)")
+       << "\nset grid\nset key outside right top\n";
+  int object = 1;
+  for (const auto& iv : line.intervals) {
+    const double a = over_speed ? iv.start * kRpmPerRadS : iv.start;
+    const double b = over_speed ? iv.end * kRpmPerRadS : iv.end;
+    // A spike narrower than a pixel stays visible: at least 0.2 % of the axis.
+    const double span = line.samples.back().x - line.samples.front().x;
+    const double pad = 0.002 * (over_speed ? span * kRpmPerRadS : span);
+    body << "set object " << object++ << " rect from " << csv_number(a - pad) << ", graph 0 to "
+         << csv_number(b + pad) << ", graph 1 back fc rgb '"
+         << (iv.sustained ? "#f4a582" : "#fddbc7") << "' fs solid 0.6 noborder\n";
+  }
+  body << "set xlabel " << plots::quoted(xlabel) << "\nset ylabel '{/Symbol m} (> 0: flutter)'\n"
+       << "plot 'vg_line" << index + 1
+       << "_least_stable.dat' using 1:2 with lines lw 3 lc rgb 'black' title 'least stable'";
+  for (std::size_t m = 0; m < titles.size(); ++m)
+    body << ", '" << stem << ".dat' index " << m << " using 1:2 with points pt 7 ps 0.6 title "
+         << plots::quoted(titles[m]);
+  body << "\nset ylabel 'frequency (Hz)'\nplot 'vg_line" << index + 1
+       << "_least_stable.dat' using 1:3 with lines lw 3 lc rgb 'black' title 'least stable'";
+  for (std::size_t m = 0; m < titles.size(); ++m)
+    body << ", '" << stem << ".dat' index " << m << " using 1:4 with points pt 7 ps 0.6 title "
+         << plots::quoted(titles[m]);
+  body << "\nunset multiplot\n";
+  const auto plot = plots::render(run.out.path(""), stem, body.str(), 1100, 900);
+  if (!plot.rendered) run.progress.report(plot.message);
 }
 
 void run_boundary(AnalysisRun& run) {
@@ -257,85 +133,218 @@ void run_boundary(AnalysisRun& run) {
   const double lo = over_speed ? p.get_real("rotor_speed_min_rad_s") : p.get_real("axial_mach_min");
   const double hi = over_speed ? p.get_real("rotor_speed_max_rad_s") : p.get_real("axial_mach_max");
   if (!(hi > lo)) throw ParameterError("flutter_boundary", "the search range must have max > min");
-  const int scan = static_cast<int>(p.get_int("scan_points"));
-  const double tol = p.get_real("tolerance");
 
-  std::vector<BoundaryPoint> points(fixed.size());
+  LineSpec base;
+  base.over_speed = over_speed;
+  base.lo = lo;
+  base.hi = hi;
+  base.scan_points = static_cast<int>(p.get_int("scan_points"));
+  base.tolerance = p.get_real("tolerance");
+  base.sustained_width = p.get_real("sustained_width") * (hi - lo);
+  base.mu_floor = p.get_real("mu_bar_floor");
+  base.max_evaluations = static_cast<int>(p.get_int("max_evaluations"));
+  base.tracked_modes = static_cast<int>(p.get_int("vg_modes"));
+
+  // One line per task, in a fixed order; each fills only its own slot.
+  std::vector<LineMap> lines(fixed.size());
   model::parallel_for(fixed.size(), run.study.threads, [&](std::size_t i) {
-    points[i] = find_crossing(run.study, over_speed, fixed[i], lo, hi, scan, tol, settings);
-    run.progress.report("flutter_boundary: point " + std::to_string(i + 1) + "/" +
-                        std::to_string(fixed.size()) + " done");
+    LineSpec spec = base;
+    spec.fixed = fixed[i];
+    lines[i] = map_line(run.study, spec, settings);
+    run.progress.report("flutter_boundary: line " + std::to_string(i + 1) + "/" +
+                        std::to_string(fixed.size()) + " mapped");
   });
 
   const auto geometry = run.study.structure->geometry();
+  const double sound = run.study.operating_point.value_or(OperatingPoint{}).speed_of_sound_m_s;
+  auto tip_mach_at = [&](double speed, double mach) {
+    OperatingPoint op;
+    op.rotor_speed_rad_s = speed;
+    op.axial_mach = mach;
+    op.speed_of_sound_m_s = sound;
+    return model::tip_relative_mach(op, geometry.tip_radius_m);
+  };
+  const std::string fixed_key = over_speed ? "axial_mach" : "rotor_speed_rad_s";
+  const std::string x_key = over_speed ? "rotor_speed_rad_s" : "axial_mach";
+
   results::CsvTable csv;
   csv.columns = {
       "axial_mach",           "rotor_speed_rad_s", "rotor_speed_rpm", "tip_relative_mach",
       "flutter_frequency_hz", "ibpa_deg",          "family",          "mu_bar_check",
-      "evaluations",          "crossing"};
+      "evaluations",          "crossing",          "first_unstable",  "first_unstable_kind",
+      "first_unstable_width", "converged"};
+  results::CsvTable intervals_csv;
+  intervals_csv.columns = {fixed_key,      "start",
+                           "end",          "width",
+                           "kind",         "entered_from",
+                           "start_kind",   "end_kind",
+                           "sustained",    "peak_mu_bar",
+                           "ibpa_deg",     "family",
+                           "frequency_hz", "blade_participation",
+                           "converged",    "detail"};
+  results::CsvTable vg_csv;
+  vg_csv.columns = {fixed_key,      x_key,      "rank",   "mu_bar",   "damping_ratio",
+                    "frequency_hz", "ibpa_deg", "family", "converged"};
   results::Json boundary = results::Json::array();
   results::Json missing = results::Json::array();
   results::Json changes = results::Json::array();
-  std::ostringstream data;
-  data << "# rotor_speed_rpm axial_mach tip_relative_mach\n";
+  results::Json maps = results::Json::array();
+  std::ostringstream data, switches, shaded;
+  data << "# rotor_speed_rpm axial_mach tip_relative_mach (sustained boundary)\n";
+  switches << "# rotor_speed_rpm axial_mach: boundary points set by a transonic-rule switch\n";
+  shaded << "# x_centre y dx dy sustained: unstable intervals (rpm and axial Mach)\n";
   std::string previous_mode;
-  for (const auto& pt : points) {
-    if (!pt.found) {
+  for (std::size_t li = 0; li < lines.size(); ++li) {
+    const LineMap& line = lines[li];
+    plot_line(run, line, li, over_speed);
+    for (const auto& s : line.samples) {
+      for (std::size_t k = 0; k < s.least_stable.size(); ++k) {
+        const auto& m = s.least_stable[k].summary;
+        vg_csv.add_row({csv_number(line.fixed), csv_number(s.x), std::to_string(k + 1),
+                        csv_number(m.mu_bar), csv_number(m.damping_ratio),
+                        csv_number(m.frequency_hz), csv_number(m.ibpa_deg), to_string(m.family),
+                        s.unconverged ? "false" : "true"});
+      }
+    }
+    results::Json line_json = results::Json::object();
+    line_json.set(fixed_key, line.fixed);
+    line_json.set("evaluations", line.evaluations);
+    line_json.set("converged", !line.unconverged);
+    results::Json bps = results::Json::array();
+    for (const auto& b : line.breakpoints) {
+      results::Json j = results::Json::object();
+      j.set(x_key, b.x);
+      j.set("kind", b.kind == Breakpoint::Kind::transonic ? "transonic" : "resonance");
+      j.set("span_fraction", b.span_fraction);
+      if (b.kind == Breakpoint::Kind::transonic) {
+        j.set("chordwise_mach", b.mach_limit);
+      } else {
+        j.set("ibpa_deg", b.ibpa_deg);
+        j.set("frequency_hz", b.frequency_hz);
+      }
+      bps.push(std::move(j));
+    }
+    line_json.set("breakpoints", std::move(bps));
+    results::Json ivs = results::Json::array();
+    for (const auto& iv : line.intervals) {
+      const auto& s = iv.critical.summary;
+      intervals_csv.add_row(
+          {csv_number(line.fixed), csv_number(iv.start), csv_number(iv.end), csv_number(iv.width),
+           iv.kind, iv.entered_from, iv.start_kind, iv.end_kind, iv.sustained ? "true" : "false",
+           csv_number(iv.peak_mu_bar), csv_number(s.ibpa_deg), to_string(s.family),
+           csv_number(s.frequency_hz), participation_text(s.blade_participation),
+           iv.unconverged ? "false" : "true", iv.detail});
+      results::Json j = results::Json::object();
+      j.set("start", iv.start);
+      j.set("end", iv.end);
+      j.set("width", iv.width);
+      j.set("kind", iv.kind);
+      j.set("entered_from", iv.entered_from);
+      j.set("start_kind", iv.start_kind);
+      j.set("end_kind", iv.end_kind);
+      j.set("sustained", iv.sustained);
+      j.set("peak_mu_bar", iv.peak_mu_bar);
+      j.set("critical_mode", mode_json(iv.critical));
+      j.set("converged", !iv.unconverged);
+      j.set("detail", iv.detail);
+      ivs.push(std::move(j));
+      const double a = over_speed ? iv.start * kRpmPerRadS : lines[li].fixed * kRpmPerRadS;
+      const double b = over_speed ? iv.end * kRpmPerRadS : a;
+      const double ya = over_speed ? line.fixed : iv.start, yb = over_speed ? line.fixed : iv.end;
+      shaded << csv_number(0.5 * (a + b)) << " " << csv_number(0.5 * (ya + yb)) << " "
+             << csv_number(std::max(0.5 * (b - a), over_speed ? 6.0 : 25.0)) << " "
+             << csv_number(std::max(0.5 * (yb - ya), over_speed ? 0.012 : 0.002)) << " "
+             << (iv.sustained ? 1 : 0) << "\n";
+    }
+    line_json.set("unstable_intervals", std::move(ivs));
+    maps.push(std::move(line_json));
+
+    const UnstableInterval* first = line.first >= 0 ? &line.intervals[line.first] : nullptr;
+    // The boundary rests on every sample up to it: one with an unconverged
+    // mode there may hide an earlier instability.
+    bool unconverged = false;
+    const double boundary_x =
+        line.sustained >= 0 ? line.intervals[line.sustained].end : line.samples.back().x;
+    for (const auto& s : line.samples)
+      if (s.x <= boundary_x) unconverged = unconverged || s.unconverged;
+    if (unconverged) {
+      std::cerr << "flutter_boundary: at " << fixed_key << " = " << line.fixed
+                << " the map rests on samples with unconverged modes (unconverged_modes = "
+                   "report): the boundary there is flagged converged = false\n";
+    }
+    if (line.sustained < 0) {
       results::Json m = results::Json::object();
-      m.set(over_speed ? "axial_mach" : "rotor_speed_rad_s", pt.fixed);
-      m.set("reason", pt.note);
+      m.set(fixed_key, line.fixed);
+      m.set("reason", first ? "unstable only in intervals narrower than the sustained width"
+                            : "stable over the whole search range");
+      if (first) {
+        m.set("first_unstable", first->start);
+        m.set("first_unstable_kind", first->kind);
+      }
+      m.set("converged", !unconverged);
       missing.push(std::move(m));
       continue;
     }
-    OperatingPoint op;
-    op.rotor_speed_rad_s = pt.rotor_speed_rad_s;
-    op.axial_mach = pt.axial_mach;
-    op.speed_of_sound_m_s = run.study.operating_point.value_or(OperatingPoint{}).speed_of_sound_m_s;
-    const double tip_mach = model::tip_relative_mach(op, geometry.tip_radius_m);
-    const auto& s = pt.critical.summary;
-    csv.add_row(
-        {results::format_number(pt.axial_mach), results::format_number(pt.rotor_speed_rad_s),
-         results::format_number(pt.rotor_speed_rad_s * kRpmPerRadS),
-         results::format_number(tip_mach), results::format_number(s.frequency_hz),
-         results::format_number(s.ibpa_deg), to_string(s.family), results::format_number(s.mu_bar),
-         std::to_string(pt.evaluations), pt.jump.empty() ? "smooth" : "jump"});
+    const UnstableInterval& iv = line.intervals[line.sustained];
+    const double speed = over_speed ? iv.start : line.fixed;
+    const double mach = over_speed ? line.fixed : iv.start;
+    const double tip_mach = tip_mach_at(speed, mach);
+    const auto& s = iv.start_mode.summary;
+    csv.add_row({csv_number(mach), csv_number(speed), csv_number(speed * kRpmPerRadS),
+                 csv_number(tip_mach), csv_number(s.frequency_hz), csv_number(s.ibpa_deg),
+                 to_string(s.family), csv_number(iv.start_mu_bar), std::to_string(line.evaluations),
+                 iv.kind, csv_number(first->start), first->kind, csv_number(first->width),
+                 unconverged ? "false" : "true"});
     results::Json j = results::Json::object();
-    j.set("axial_mach", pt.axial_mach);
-    j.set("rotor_speed_rad_s", pt.rotor_speed_rad_s);
-    j.set("rotor_speed_rpm", pt.rotor_speed_rad_s * kRpmPerRadS);
+    j.set("axial_mach", mach);
+    j.set("rotor_speed_rad_s", speed);
+    j.set("rotor_speed_rpm", speed * kRpmPerRadS);
     j.set("tip_relative_mach", tip_mach);
     j.set("flutter_frequency_hz", s.frequency_hz);
     j.set("ibpa_deg", s.ibpa_deg);
     j.set("family", to_string(s.family));
     j.set("blade_participation", results::Json::numbers(s.blade_participation));
-    j.set("evaluations", pt.evaluations);
-    j.set("crossing", pt.jump.empty() ? "smooth" : "jump");
-    if (!pt.jump.empty()) {
-      j.set("jump", pt.jump);
-      run.progress.report("flutter_boundary: at " + results::format_number(pt.fixed) + ": " +
-                          pt.jump);
-    }
+    j.set("mu_bar_check", iv.start_mu_bar);
+    j.set("evaluations", line.evaluations);
+    j.set("crossing", iv.kind);
+    j.set("entered_from", iv.entered_from);
+    j.set("detail", iv.detail);
+    j.set("first_unstable", first->start);
+    j.set("first_unstable_kind", first->kind);
+    j.set("first_unstable_width", first->width);
+    j.set("first_unstable_detail", first->detail);
+    j.set("converged", !unconverged);
     boundary.push(std::move(j));
+    if (iv.kind == "switch") {
+      run.progress.report("flutter_boundary: at " + results::format_number(line.fixed) + ": " +
+                          iv.detail);
+      switches << csv_number(speed * kRpmPerRadS) << " " << csv_number(mach) << "\n";
+    }
     std::ostringstream mode;
     mode << to_string(s.family) << " at IBPA " << s.ibpa_deg << " deg";
     if (!previous_mode.empty() && mode.str() != previous_mode) {
       results::Json c = results::Json::object();
-      c.set(over_speed ? "axial_mach" : "rotor_speed_rad_s", pt.fixed);
+      c.set(fixed_key, line.fixed);
       c.set("from", previous_mode);
       c.set("to", mode.str());
       changes.push(std::move(c));
     }
     previous_mode = mode.str();
-    data << results::format_number(pt.rotor_speed_rad_s * kRpmPerRadS) << " "
-         << results::format_number(pt.axial_mach) << " " << results::format_number(tip_mach)
-         << "\n";
+    data << csv_number(speed * kRpmPerRadS) << " " << csv_number(mach) << " "
+         << csv_number(tip_mach) << "\n";
   }
   run.out.write_text("boundary.csv", csv.to_string());
+  run.out.write_text("unstable_intervals.csv", intervals_csv.to_string());
+  run.out.write_text("vg.csv", vg_csv.to_string());
   run.out.write_text("boundary.dat", data.str());
+  run.out.write_text("switch_points.dat", switches.str());
+  run.out.write_text("unstable_intervals.dat", shaded.str());
   run.results.set("sweep", over_speed ? "rotor_speed" : "axial_mach");
+  run.results.set("sustained_width", base.sustained_width);
   run.results.set("boundary", std::move(boundary));
   run.results.set("no_crossing", std::move(missing));
   run.results.set("critical_mode_changes", std::move(changes));
+  run.results.set("stability_lines", std::move(maps));
 
   std::ostringstream body;
   body << "set title " << plots::quoted("Flutter boundary: " + run.study.name) << "\n"
@@ -353,8 +362,12 @@ void run_boundary(AnalysisRun& run) {
           "point'";
     }
   }
-  body << "plot 'boundary.dat' using 1:2 with linespoints lw 2 pt 7 title 'boundary (unstable "
-          "above/right)'"
+  body << "plot 'unstable_intervals.dat' using 1:2:3:4:($5 > 0 ? 0xf4a582 : 0xfddbc7) with "
+          "boxxyerror fs solid 0.6 noborder lc rgb variable title 'unstable (mu > 0; pale: "
+          "narrower than the sustained width)', "
+       << "'boundary.dat' using 1:2 with linespoints lw 2 pt 7 lc rgb '#1f77b4' title "
+          "'sustained boundary', 'switch_points.dat' using 1:2 with points pt 6 ps 2.5 lw 2 lc "
+          "rgb 'black' title 'set by a transonic-rule switch'"
        << extra << "\n";
   const auto plot = plots::render(run.out.path(""), "boundary", body.str());
   if (!plot.rendered) run.progress.report(plot.message);
@@ -364,9 +377,12 @@ void run_boundary(AnalysisRun& run) {
     const auto machs = list_or_range(p, "map_axial_mach", "map_axial_mach");
     std::vector<double> values(speeds.size() * machs.size());
     model::parallel_for(values.size(), run.study.threads, [&](std::size_t c) {
-      values[c] =
-          least_stable(run.study, speeds[c / machs.size()], machs[c % machs.size()], settings)
-              .mu_bar;
+      OperatingPoint op = run.study.operating_point.value_or(OperatingPoint{});
+      op.rotor_speed_rad_s = speeds[c / machs.size()];
+      op.axial_mach = machs[c % machs.size()];
+      const CascadeModesResult r = cascade_modes(run.study, op, settings);
+      if (r.least_stable < 0) throw DomainError("no converged mode of interest on the map grid");
+      values[c] = r.modes[r.least_stable].summary.mu_bar;
     });
     std::ostringstream grid;
     results::CsvTable map_csv;
@@ -405,7 +421,8 @@ AnalysisEntry flutter_boundary_analysis() {
   AnalysisEntry entry;
   entry.definition.name = "flutter_boundary";
   entry.definition.description =
-      "rotor speed (or axial Mach) at which the least stable mode crosses mu = 0";
+      "stability map along each sweep line (every unstable interval, classified) and the "
+      "sustained flutter boundary";
   auto& params = entry.definition.parameters;
   params = {
       {"sweep",
@@ -519,7 +536,8 @@ AnalysisEntry flutter_boundary_analysis() {
        2.0,
        1000.0,
        {},
-       "evenly spaced points that bracket the first crossing"},
+       "evenly spaced initial samples of each line (the map refines from them and the breakpoints; "
+       "its result does not depend on this count beyond the tolerance)"},
       {"tolerance",
        ParameterType::real,
        "1",
@@ -527,7 +545,42 @@ AnalysisEntry flutter_boundary_analysis() {
        1e-10,
        0.1,
        {},
-       "relative width of the final bracket"},
+       "relative width below which a bracket of the map (a root, or a pair of samples whose sign "
+       "is not certain) is final"},
+      {"sustained_width",
+       ParameterType::real,
+       "1",
+       ParameterValue{0.04},
+       0.0,
+       1.0,
+       {},
+       "fraction of the search range: an unstable interval at least this wide, or one that "
+       "lasts to the end of the range, is sustained (the boundary is the first such one)"},
+      {"mu_bar_floor",
+       ParameterType::real,
+       "1",
+       ParameterValue{2e-5},
+       0.0,
+       1e-2,
+       {},
+       "error of a sample's mu_bar (iteration tolerance and aero error): a sign closer to zero "
+       "than this is not certain between samples"},
+      {"max_evaluations",
+       ParameterType::integer,
+       "1",
+       ParameterValue{std::int64_t{400}},
+       4.0,
+       1e6,
+       {},
+       "eigen-analyses per line before the map reports non-convergence"},
+      {"vg_modes",
+       ParameterType::integer,
+       "1",
+       ParameterValue{std::int64_t{3}},
+       1.0,
+       100.0,
+       {},
+       "least stable modes per sample written to vg.csv and the V-g / V-f plots"},
       {"design_point",
        ParameterType::real_array,
        "",

@@ -223,14 +223,15 @@ TEST(Cli, FlutterBoundaryFindsRootsOfMu) {
       run_cli("run '" + config +
                   "' -o out --set 'flutter_boundary.axial_mach=[0.25, 0.3, 0.35]' "
                   "--set flutter_boundary.rotor_speed_min_rad_s=20 "
-                  "--set flutter_boundary.rotor_speed_max_rad_s=270 "
+                  "--set flutter_boundary.rotor_speed_max_rad_s=150 "
                   "--set flutter_boundary.scan_points=5 --set operating_point.air_density_kg_m3=40",
               dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string csv = read_text(dir / "out" / "boundary.csv");
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "axial_mach,rotor_speed_rad_s,rotor_speed_rpm,tip_relative_mach,flutter_frequency_hz,"
-            "ibpa_deg,family,mu_bar_check,evaluations,crossing");
+            "ibpa_deg,family,mu_bar_check,evaluations,crossing,first_unstable,first_unstable_kind,"
+            "first_unstable_width,converged");
   std::istringstream lines(csv);
   std::string line;
   std::getline(lines, line);
@@ -239,9 +240,9 @@ TEST(Cli, FlutterBoundaryFindsRootsOfMu) {
     std::vector<std::string> f;
     std::stringstream fields(line);
     for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
-    ASSERT_EQ(f.size(), 10u);
+    ASSERT_EQ(f.size(), 14u);
     // All strips subsonic, one theory throughout: mu_bar is smooth in speed.
-    EXPECT_EQ(f[9], "smooth");
+    EXPECT_EQ(f[9], "onset");
     speeds.push_back(std::stod(f[1]));
     EXPECT_LT(std::abs(std::stod(f[7])), 1e-4) << "mu_bar at the boundary";
     const double ibpa = std::stod(f[5]);
@@ -265,12 +266,14 @@ TEST(Cli, FlutterBoundaryReportsJumpAtTransonicRuleSwitch) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string csv = read_text(dir / "out" / "boundary.csv");
   const std::string row = csv.substr(csv.find('\n') + 1);
-  EXPECT_NE(row.find(",jump"), std::string::npos) << csv;
+  EXPECT_NE(row.find(",switch"), std::string::npos) << csv;
   const double speed = std::stod(row.substr(row.find(',') + 1));
   EXPECT_GT(speed, 315.0);
   EXPECT_LT(speed, 328.0);
   const std::string json = read_text(dir / "out" / "results.json");
-  EXPECT_NE(json.find("smith_subsonic at M 0.9 -> adamczyk_goldstein at M 1.1"), std::string::npos)
+  EXPECT_NE(json.find("smith_subsonic (transonic rule: subsonic theory at M = 0.9) -> "
+                      "adamczyk_goldstein (transonic rule: supersonic theory at M = 1.1)"),
+            std::string::npos)
       << json;
 }
 }  // namespace

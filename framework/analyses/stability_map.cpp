@@ -1,0 +1,705 @@
+#include "analyses/stability_map.hpp"
+
+#include <algorithm>
+#include <boost/math/tools/toms748_solve.hpp>
+#include <cmath>
+#include <functional>
+#include <iomanip>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+#include "model/strip_flow.hpp"
+
+namespace astromic::analyses {
+
+namespace {
+
+OperatingPoint point_at(const model::Study& study, const LineSpec& spec, double x) {
+  OperatingPoint op = study.operating_point.value_or(OperatingPoint{});
+  op.rotor_speed_rad_s = spec.over_speed ? x : spec.fixed;
+  op.axial_mach = spec.over_speed ? spec.fixed : x;
+  return op;
+}
+
+double tolerance_at(const LineSpec& spec, double x) {
+  return spec.tolerance * std::max(std::abs(x), 1e-3 * std::abs(spec.hi - spec.lo) + 1e-12);
+}
+
+// The chordwise Mach numbers at which the transonic rule (or any rule whose
+// limits [aero] states as *_limit) changes the model or its argument: there
+// mu_bar jumps (M = 1) or has a kink.
+std::vector<double> transonic_limits(const model::Study& study) {
+  std::vector<double> out = {1.0};
+  for (const auto& [key, value] : study.aero_settings.values()) {
+    if (key.size() < 6 || key.compare(key.size() - 6, 6, "_limit") != 0) continue;
+    if (const double* v = std::get_if<double>(&value)) out.push_back(*v);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+// Roots of f on [lo, hi], bracketed by a scan of `scan` intervals and
+// polished by TOMS 748 to rounding level (f is cheap: strip flow or
+// resonance distance only).
+template <class F>
+std::vector<double> roots_on(F&& f, double lo, double hi, int scan) {
+  std::vector<double> out;
+  double x0 = lo, f0 = f(lo);
+  for (int i = 1; i <= scan; ++i) {
+    const double x1 = lo + (hi - lo) * i / scan, f1 = f(x1);
+    if (f0 == 0.0) {
+      out.push_back(x0);
+    } else if ((f0 < 0.0) != (f1 < 0.0) && f1 != 0.0) {
+      std::uintmax_t iterations = 100;
+      const auto [a, b] = boost::math::tools::toms748_solve(
+          f, x0, x1, f0, f1, boost::math::tools::eps_tolerance<double>(50), iterations);
+      out.push_back(0.5 * (a + b));
+    }
+    x0 = x1;
+    f0 = f1;
+  }
+  return out;
+}
+
+// The frequencies (rad/s) of the in-vacuo modes of interest (families and
+// frequency window) of each distinct blade, at one operating point.
+std::vector<double> frequencies_of_interest(const model::Study& study, const OperatingPoint& op,
+                                            const CascadeModesSettings& settings) {
+  const double omega0 = settings.reference_frequency_rad_s ? *settings.reference_frequency_rad_s
+                                                           : first_torsion_frequency(study, op);
+  const model::AssembledCascade cascade = model::assemble_cascade(study, op);
+  std::vector<double> out;
+  for (const BladeMatrices& blade : cascade.blades) {
+    const InVacuoModes modes = in_vacuo_modes(blade);
+    for (Eigen::Index i = 0; i < modes.omega_rad_s.size(); ++i) {
+      const std::string family = to_string(dominant_family(modes.family_fraction[i]));
+      const auto& fam = settings.selection.families;
+      if (std::find(fam.begin(), fam.end(), family) == fam.end()) continue;
+      const double ratio = modes.omega_rad_s[i] / omega0;
+      // A little beyond the window: the aerodynamics move the frequency.
+      if (ratio < 0.95 * settings.selection.min_frequency_ratio ||
+          ratio > 1.05 * settings.selection.max_frequency_ratio)
+        continue;
+      const double w = modes.omega_rad_s[i];
+      if (std::none_of(out.begin(), out.end(),
+                       [&](double o) { return std::abs(o - w) < 1e-9 * w; }))
+        out.push_back(w);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<Breakpoint> transonic_breakpoints(const model::Study& study, const LineSpec& spec,
+                                              const BladeMatrices& blade) {
+  std::vector<Breakpoint> out;
+  const std::vector<double> limits = transonic_limits(study);
+  for (std::size_t j = 0; j < blade.strips.size(); ++j) {
+    const StripStation& strip = blade.strips[j];
+    if (strip.fixed_flow) continue;
+    for (double limit : limits) {
+      auto excess = [&](double x) {
+        return model::strip_flow(strip, point_at(study, spec, x)).chordwise_mach - limit;
+      };
+      for (double x : roots_on(excess, spec.lo, spec.hi, 32)) {
+        Breakpoint b;
+        b.kind = Breakpoint::Kind::transonic;
+        b.x = x;
+        b.strip = static_cast<int>(j);
+        b.span_fraction = strip.span_fraction;
+        b.mach_limit = limit;
+        out.push_back(b);
+      }
+    }
+  }
+  return out;
+}
+
+// Golden-section minimum of a unimodal f on [a, b].
+template <class F>
+std::pair<double, double> minimum_on(F&& f, double a, double b, double x_tol) {
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  double c = b - g * (b - a), d = a + g * (b - a), fc = f(c), fd = f(d);
+  while (b - a > x_tol) {
+    if (fc < fd) {
+      b = d;
+      d = c;
+      fd = fc;
+      c = b - g * (b - a);
+      fc = f(c);
+    } else {
+      a = c;
+      c = d;
+      fc = fd;
+      d = a + g * (b - a);
+      fd = f(d);
+    }
+  }
+  return fc < fd ? std::pair{c, fc} : std::pair{d, fd};
+}
+
+// Resonances: a strip's acoustic resonance meets phase r at the frequency of
+// a mode of interest where the plugin's resonance margin (a distance in
+// phase, closed form) reaches zero. The margin is unsigned, so its zeros
+// are the minima of a sampled margin, polished by golden section. The mode
+// frequency along the line is the in-vacuo one times `frequency_ratio`
+// (aeroelastic over in-vacuo, measured by map_line), interpolated between
+// 17 structural solves.
+std::vector<Breakpoint> resonance_breakpoints(const model::Study& study, const LineSpec& spec,
+                                              const CascadeModesSettings& settings,
+                                              double frequency_ratio, double window_lo,
+                                              double window_hi, int only_phase,
+                                              double only_frequency) {
+  std::vector<Breakpoint> out;
+  if (!study.aero) return out;
+  constexpr int kFrequencyNodes = 17;
+  std::vector<double> node_x;
+  std::vector<std::vector<double>> node_w;
+  for (int i = 0; i < kFrequencyNodes; ++i) {
+    const double x = spec.lo + (spec.hi - spec.lo) * i / (kFrequencyNodes - 1);
+    node_x.push_back(x);
+    node_w.push_back(frequencies_of_interest(study, point_at(study, spec, x), settings));
+    if (!spec.over_speed) break;  // in-vacuo frequencies do not depend on the axial Mach
+  }
+  const std::size_t curves = node_w.front().size();
+  for (const auto& w : node_w)
+    if (w.size() != curves) return out;  // a mode left the window: no consistent curves
+  auto frequency = [&](std::size_t curve, double x) {
+    if (node_x.size() == 1) return frequency_ratio * node_w[0][curve];
+    const double t = (x - spec.lo) / (spec.hi - spec.lo) * (kFrequencyNodes - 1);
+    const int i = std::clamp(static_cast<int>(std::floor(t)), 0, kFrequencyNodes - 2);
+    const double f = t - i;
+    return frequency_ratio * ((1.0 - f) * node_w[i][curve] + f * node_w[i + 1][curve]);
+  };
+  const OperatingPoint mid = point_at(study, spec, 0.5 * (spec.lo + spec.hi));
+  const model::AssembledCascade cascade = model::assemble_cascade(study, mid);
+  const int blades = static_cast<int>(cascade.blades.size());
+  const BladeMatrices& blade = cascade.blades.front();
+  const std::size_t strips = blade.strips.size();
+  constexpr int kScan = 240;
+  const double lo = std::max(spec.lo, window_lo), hi = std::min(spec.hi, window_hi);
+  if (!(hi > lo)) return out;
+  for (std::size_t curve = 0; curve < curves; ++curve) {
+    for (int r = 0; r < blades; ++r) {
+      if (only_phase >= 0 && r != only_phase) continue;
+      const std::vector<int> phases = {r};
+      auto margins = [&](double x, double w) {
+        std::vector<double> by_strip;
+        study.aero->resonance_margin_along(blade, point_at(study, spec, x), blades, phases, w, w,
+                                           &by_strip);
+        return by_strip;
+      };
+      auto w_at = [&](double x) {
+        return only_frequency > 0 ? only_frequency : frequency(curve, x);
+      };
+      std::vector<double> xs(kScan + 1);
+      std::vector<std::vector<double>> m(kScan + 1);
+      for (int i = 0; i <= kScan; ++i) {
+        xs[i] = lo + (hi - lo) * i / kScan;
+        m[i] = margins(xs[i], w_at(xs[i]));
+      }
+      for (std::size_t j = 0; j < strips; ++j) {
+        for (int i = 1; i < kScan; ++i) {
+          if (!(m[i][j] <= m[i - 1][j] && m[i][j] < m[i + 1][j])) continue;
+          if (m[i][j] > 0.3) continue;  // too far from zero for a crossing within one step
+          const auto [x, value] =
+              minimum_on([&](double xx) { return margins(xx, w_at(xx))[j]; }, xs[i - 1], xs[i + 1],
+                         1e-6 * tolerance_at(spec, xs[i]));
+          if (value > 1e-4) continue;
+          Breakpoint b;
+          b.kind = Breakpoint::Kind::resonance;
+          b.x = x;
+          b.strip = static_cast<int>(j);
+          b.span_fraction = blade.strips[j].span_fraction;
+          b.phase_index = r;
+          b.ibpa_deg = 360.0 * r / blades;
+          b.frequency_hz = w_at(x) / (2.0 * std::numbers::pi);
+          out.push_back(b);
+        }
+      }
+      if (only_frequency > 0) break;
+    }
+    if (only_frequency > 0) break;
+  }
+  return out;
+}
+
+MapSample evaluate(const model::Study& study, const LineSpec& spec, double x,
+                   const CascadeModesSettings& settings) {
+  const CascadeModesResult r = cascade_modes(study, point_at(study, spec, x), settings);
+  MapSample s;
+  s.x = x;
+  double worst_unconverged = -1e300;
+  for (const auto& m : r.modes)
+    if (!m.converged) worst_unconverged = std::max(worst_unconverged, m.summary.mu_bar);
+  if (r.least_stable < 0) {
+    if (worst_unconverged < -1e299)
+      throw DomainError("no mode of interest found (check [flutter_boundary] families)");
+    // Only unconverged modes: their last iterate is all there is.
+    for (const auto& m : r.modes)
+      if (m.summary.mu_bar == worst_unconverged) s.critical = m;
+    s.unconverged = true;
+  } else {
+    s.critical = r.modes[r.least_stable];
+    // An unconverged mode whose last iterate is within reach of the least
+    // stable one may be the least stable: the sample's sign is not known.
+    if (worst_unconverged > s.critical.summary.mu_bar - 1e-3) s.unconverged = true;
+  }
+  s.mu_bar = s.critical.summary.mu_bar;
+  if (s.unconverged) s.unconverged_note = r.unconverged;
+  std::vector<CascadeMode> sorted;
+  for (const auto& m : r.modes)
+    if (m.converged) sorted.push_back(m);
+  std::stable_sort(sorted.begin(), sorted.end(), [](const CascadeMode& a, const CascadeMode& b) {
+    return a.summary.mu_bar > b.summary.mu_bar;
+  });
+  if (sorted.size() > static_cast<std::size_t>(spec.tracked_modes))
+    sorted.resize(static_cast<std::size_t>(spec.tracked_modes));
+  s.least_stable = std::move(sorted);
+  for (const auto& strip : r.strips) {
+    std::ostringstream text;
+    text << strip.theory << " (" << strip.rule << ")";
+    s.strip_models.push_back(text.str());
+    s.strip_span.push_back(strip.span_fraction);
+  }
+  return s;
+}
+
+std::string span_text(double eta) {
+  std::ostringstream os;
+  os << std::setprecision(3) << eta;
+  return os.str();
+}
+
+// mu_bar of a smooth function between two samples, with |mu''| <= c and a
+// noise `floor` that vanishes at the samples: the extreme value of the
+// linear interpolant plus the bound, on the side of zero that matters.
+bool sign_certain(double fa, double fb, double h, double c, double floor) {
+  if ((fa > 0.0) != (fb > 0.0)) return false;
+  const double k = 0.5 * c * h * h + 4.0 * floor;  // bound of the bump, times t (1 - t)
+  // Stable pair: the largest of fa + (fb - fa) t + k t (1 - t) must stay <= 0;
+  // unstable pair: the smallest of fa + (fb - fa) t - k t (1 - t) must stay > 0.
+  const double s = fa > 0.0 ? -1.0 : 1.0;
+  const double ga = s * fa, gb = s * fb;  // now "stable-like": want max(g + k t(1-t)) < 0
+  double t = k > 0.0 ? 0.5 + (gb - ga) / (2.0 * k) : (gb > ga ? 1.0 : 0.0);
+  t = std::clamp(t, 0.0, 1.0);
+  const double peak = ga + (gb - ga) * t + k * t * (1.0 - t);
+  return peak < 0.0;
+}
+
+}  // namespace
+
+std::vector<Breakpoint> line_breakpoints(const model::Study& study, const LineSpec& spec,
+                                         const CascadeModesSettings& settings) {
+  const OperatingPoint mid = point_at(study, spec, 0.5 * (spec.lo + spec.hi));
+  const BladeMatrices blade = study.structure->assemble(mid, BladeModification{});
+  std::vector<Breakpoint> out = transonic_breakpoints(study, spec, blade);
+  const auto res = resonance_breakpoints(study, spec, settings, 1.0, spec.lo, spec.hi, -1, 0.0);
+  out.insert(out.end(), res.begin(), res.end());
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Breakpoint& a, const Breakpoint& b) { return a.x < b.x; });
+  return out;
+}
+
+LineMap map_line(const model::Study& study, const LineSpec& spec,
+                 const CascadeModesSettings& settings) {
+  LineMap map;
+  map.fixed = spec.fixed;
+  std::map<double, MapSample> samples;
+  auto sample = [&](double x) -> const MapSample& {
+    if (auto it = samples.find(x); it != samples.end()) return it->second;
+    if (map.evaluations >= spec.max_evaluations) {
+      std::ostringstream os;
+      os << "stability map at " << spec.fixed << ": the sign of mu_bar is not settled after "
+         << spec.max_evaluations
+         << " solves (max_evaluations); raise it, or the tolerance, or the mu floor";
+      throw ConvergenceError(os.str());
+    }
+    ++map.evaluations;
+    return samples.emplace(x, evaluate(study, spec, x, settings)).first->second;
+  };
+  auto side = [&](double x) { return 0.25 * tolerance_at(spec, x); };
+
+  // 1. Breakpoints. The transonic ones are exact. The resonances are first
+  // placed with in-vacuo frequencies scaled by the aeroelastic/in-vacuo
+  // ratio of the critical mode at mid-range, then each is moved to the
+  // frequency of its own phase's mode where a sample near it reports one.
+  const OperatingPoint mid_op = point_at(study, spec, 0.5 * (spec.lo + spec.hi));
+  const BladeMatrices blade = study.structure->assemble(mid_op, BladeModification{});
+  std::vector<Breakpoint> breakpoints = transonic_breakpoints(study, spec, blade);
+  // The scan and the pairs straddling every jump (a strip reaching Mach 1)
+  // come first: they also tell which phases are near the least stable.
+  for (const auto& b : breakpoints)
+    if (b.mach_limit == 1.0 && b.x > spec.lo && b.x < spec.hi)
+      for (double x : {b.x - side(b.x), b.x + side(b.x)}) sample(x);
+  for (int i = 0; i < spec.scan_points; ++i) {
+    const double x = spec.lo + (spec.hi - spec.lo) * i / (spec.scan_points - 1);
+    bool near_jump = false;
+    for (const auto& b : breakpoints)
+      near_jump = near_jump || (b.mach_limit == 1.0 && std::abs(x - b.x) < side(b.x));
+    if (!near_jump) sample(x);
+  }
+  const double x_mid = 0.5 * (spec.lo + spec.hi);
+  const MapSample* centre = nullptr;
+  for (const auto& [x, s] : samples)
+    if (!centre || std::abs(x - x_mid) < std::abs(centre->x - x_mid)) centre = &s;
+  double ratio = 1.0;
+  {
+    const auto w = frequencies_of_interest(study, mid_op, settings);
+    const double own = 2.0 * std::numbers::pi * centre->critical.summary.frequency_hz;
+    double best = 1e300;
+    for (double v : w)
+      if (std::abs(v - own) < std::abs(best - own)) best = v;
+    if (best < 1e299 && own > 0.0) ratio = own / best;
+  }
+  std::vector<Breakpoint> all_resonances =
+      resonance_breakpoints(study, spec, settings, ratio, spec.lo, spec.hi, -1, 0.0);
+  const int blades = static_cast<int>(model::assemble_cascade(study, mid_op).blades.size());
+  // Which resonances can matter. (a) The strip: near a resonance the loads
+  // grow like share / sqrt(distance), so the width of the speed interval a
+  // spike of given height covers goes like the square of the strip's share
+  // of the mode's aerodynamic work; strips below a tenth of the largest
+  // share make spikes about 100 times narrower than the largest one's, far
+  // below the rotor-speed tolerance. The share is estimated from the
+  // in-vacuo modes of interest at mid-range: weight U^2 ((b alpha)^2 + h^2).
+  // (b) The phase: only a mode among the vg_modes least stable at the
+  // samples on either side can become the least stable in a spike that
+  // reaches zero.
+  std::vector<double> share(blade.strips.size(), 0.0);
+  {
+    const InVacuoModes modes = in_vacuo_modes(blade);
+    const double omega0 = settings.reference_frequency_rad_s
+                              ? *settings.reference_frequency_rad_s
+                              : first_torsion_frequency(study, mid_op);
+    for (Eigen::Index i = 0; i < modes.omega_rad_s.size(); ++i) {
+      const std::string family = to_string(dominant_family(modes.family_fraction[i]));
+      const auto& fam = settings.selection.families;
+      if (std::find(fam.begin(), fam.end(), family) == fam.end()) continue;
+      const double ratio_i = modes.omega_rad_s[i] / omega0;
+      if (ratio_i < settings.selection.min_frequency_ratio ||
+          ratio_i > settings.selection.max_frequency_ratio)
+        continue;
+      for (std::size_t j = 0; j < blade.strips.size(); ++j) {
+        const StripStation& st = blade.strips[j];
+        const double u = model::strip_flow(st, mid_op).chordwise_velocity_m_s;
+        const double alpha = st.pitch_rad.dot(modes.shapes.col(i));
+        const double h = st.plunge_m.dot(modes.shapes.col(i));
+        share[j] =
+            std::max(share[j], st.weight_m * u * u * (std::pow(st.semichord_m * alpha, 2) + h * h));
+      }
+    }
+  }
+  const double top_share = *std::max_element(share.begin(), share.end());
+  auto phase_of = [&](const CascadeMode& m, int r) {
+    const int q = m.summary.ibpa_index;
+    return q == r || (blades % 2 == 0 && (q + blades / 2) % blades == r);
+  };
+  // A spike (or notch) is the mode of the resonance's phase rising (or
+  // falling) by some amount over a short range: it can change the sign of
+  // the least stable mu_bar only where that mode is within kSpikeReach below
+  // zero and the least stable one within kSpikeReach above it, at the
+  // samples on either side (the spikes seen on the paper's rotors rise by
+  // 1e-3 to 2e-3).
+  constexpr double kSpikeReach = 3e-3;
+  auto near_least_stable = [&](const Breakpoint& b) {
+    auto above = samples.lower_bound(b.x);
+    std::vector<const MapSample*> around;
+    if (above != samples.end()) around.push_back(&above->second);
+    if (above != samples.begin()) around.push_back(&std::prev(above)->second);
+    for (const MapSample* s : around)
+      for (const auto& m : s->least_stable)
+        if (phase_of(m, b.phase_index) && m.summary.mu_bar > -kSpikeReach &&
+            s->mu_bar < kSpikeReach)
+          return true;
+    return false;
+  };
+  std::vector<Breakpoint> resonances;
+  for (const Breakpoint& b : all_resonances) {
+    if (b.x <= spec.lo || b.x >= spec.hi) continue;
+    if (share[static_cast<std::size_t>(b.strip)] < 0.1 * top_share) continue;
+    if (!near_least_stable(b)) continue;
+    resonances.push_back(b);
+  }
+  for (Breakpoint& b : resonances) {
+    // One correction with the frequency of the phase's own mode, when the
+    // samples beside the breakpoint report it.
+    const double h = side(b.x);
+    double own = 0.0;
+    for (double x : {b.x - h, b.x + h})
+      for (const auto& m : sample(x).least_stable)
+        if (phase_of(m, b.phase_index)) own = 2.0 * std::numbers::pi * m.summary.frequency_hz;
+    if (own <= 0.0) continue;
+    const double reach = 0.02 * std::abs(spec.hi - spec.lo);
+    const auto moved = resonance_breakpoints(study, spec, settings, 1.0, b.x - reach, b.x + reach,
+                                             b.phase_index, own);
+    double best = 1e300;
+    for (const auto& c : moved)
+      if (c.strip == b.strip && std::abs(c.x - b.x) < std::abs(best - b.x)) best = c.x;
+    if (best > 1e299) continue;
+    b.x = best;
+    b.frequency_hz = own / (2.0 * std::numbers::pi);
+  }
+  breakpoints.insert(breakpoints.end(), resonances.begin(), resonances.end());
+  std::stable_sort(breakpoints.begin(), breakpoints.end(),
+                   [](const Breakpoint& a, const Breakpoint& b) { return a.x < b.x; });
+  const int used = map.evaluations;
+  LineMap out = map_samples(
+      spec, breakpoints, blades, [&](double x) { return evaluate(study, spec, x, settings); },
+      std::move(samples), used);
+  return out;
+}
+
+LineMap map_samples(const LineSpec& spec, const std::vector<Breakpoint>& breakpoints, int blades,
+                    const std::function<MapSample(double)>& evaluate_at,
+                    std::map<double, MapSample> samples, int evaluations) {
+  LineMap map;
+  map.fixed = spec.fixed;
+  map.breakpoints = breakpoints;
+  map.evaluations = evaluations;
+  auto sample = [&](double x) -> const MapSample& {
+    if (auto it = samples.find(x); it != samples.end()) return it->second;
+    if (map.evaluations >= spec.max_evaluations) {
+      std::ostringstream os;
+      os << "stability map at " << spec.fixed << ": the sign of mu_bar is not settled after "
+         << spec.max_evaluations
+         << " solves (max_evaluations); raise it, or the tolerance, or the mu floor";
+      throw ConvergenceError(os.str());
+    }
+    ++map.evaluations;
+    return samples.emplace(x, evaluate_at(x)).first->second;
+  };
+  auto side = [&](double x) { return 0.25 * tolerance_at(spec, x); };
+
+  // 2. Initial samples: the scan, and a pair straddling every breakpoint
+  // where mu_bar may jump (a resonance, a strip reaching chordwise Mach 1).
+  // Every breakpoint cuts the line into smooth segments: no curvature is
+  // estimated across one.
+  std::vector<double> cuts, paired, resonant;
+  for (const auto& b : breakpoints) {
+    if (b.kind == Breakpoint::Kind::resonance && b.x > spec.lo && b.x < spec.hi)
+      resonant.push_back(b.x);
+    if (!(b.x > spec.lo && b.x < spec.hi)) continue;
+    // A kink (a rule limit other than Mach 1) needs no cut: mu_bar is
+    // continuous there and the curvature of triples across it only
+    // overstates the bound.
+    if (b.kind == Breakpoint::Kind::resonance || b.mach_limit == 1.0) {
+      cuts.push_back(b.x);
+      paired.push_back(b.x);
+    }
+  }
+  std::sort(cuts.begin(), cuts.end());
+  for (double c : paired)
+    for (double x : {c - side(c), c + side(c)})
+      if (x >= spec.lo && x <= spec.hi) sample(x);
+  for (int i = 0; i < spec.scan_points; ++i) {
+    const double x = spec.lo + (spec.hi - spec.lo) * i / (spec.scan_points - 1);
+    bool near_cut = false;
+    for (double c : paired) near_cut = near_cut || std::abs(x - c) < side(c);
+    if (!near_cut) sample(x);
+  }
+  auto segment_of = [&](double x) {
+    return static_cast<int>(std::lower_bound(cuts.begin(), cuts.end(), x) - cuts.begin());
+  };
+  // Within a few tolerances of a resonance mu_bar is not smooth (the loads
+  // grow like the inverse square root of the distance): no curvature is
+  // estimated from samples there, and between such a sample and the next
+  // one mu_bar is taken as monotonic (the tail of the resonance on a smooth
+  // background), so a same-sign pair there is certain.
+  auto near_resonance = [&](double x) {
+    for (double c : resonant)
+      if (std::abs(x - c) < 4.0 * tolerance_at(spec, c)) return true;
+    return false;
+  };
+
+  // 3. Refinement, in passes over the sample pairs in ascending order. A
+  // pair narrower than the tolerance is final. A sign change is bracketed by
+  // TOMS 748 to the tolerance (a root or a jump). A same-sign pair is final
+  // when its sign is certain in between: the linear interpolant plus the
+  // bound |mu''| h^2 / 8 (|mu''| from the neighbouring triples of samples in
+  // the same smooth segment) plus the sample error (mu_bar_floor) stays on
+  // its side of zero; for a pair across a breakpoint where mu_bar is
+  // continuous (a kink), the one-sided curvatures and the change of slope
+  // across it bound it instead. Otherwise the pair is bisected.
+  const double floor = spec.mu_floor;
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::vector<double> xs;
+    for (const auto& [x, s] : samples) xs.push_back(x);
+    auto mu = [&](std::size_t i) { return samples.at(xs[i]).mu_bar; };
+    auto same_segment = [&](std::size_t i, std::size_t j) {
+      return segment_of(xs[i]) == segment_of(xs[j]) &&
+             std::upper_bound(cuts.begin(), cuts.end(), xs[i]) ==
+                 std::upper_bound(cuts.begin(), cuts.end(), xs[j]);
+    };
+    auto curvature = [&](long i) {  // |mu''| from samples i-1, i, i+1 of one segment
+      if (i < 1 || i + 1 >= static_cast<long>(xs.size())) return -1.0;
+      const auto u = static_cast<std::size_t>(i);
+      if (!same_segment(u - 1, u + 1)) return -1.0;
+      if (near_resonance(xs[u - 1]) || near_resonance(xs[u]) || near_resonance(xs[u + 1]))
+        return -1.0;
+      const double h1 = xs[u] - xs[u - 1], h2 = xs[u + 1] - xs[u];
+      const double dd = 2.0 * ((mu(u + 1) - mu(u)) / h2 - (mu(u) - mu(u - 1)) / h1) / (h1 + h2);
+      // What the sample error alone can make of three evenly spread samples
+      // is discounted; a lopsided triple (one gap under a quarter of the
+      // other, e.g. next to a root bracket) is taken at face value, since
+      // discounting would blind it to a narrow hump beside the bracket.
+      const double noise = 8.0 * floor / (std::min(h1, h2) * (h1 + h2));
+      if (std::min(h1, h2) < 0.25 * std::max(h1, h2)) return std::abs(dd);
+      return std::max(0.0, std::abs(dd) - noise);
+    };
+    auto slope = [&](long i) {  // of the pair (i, i+1) inside one segment, else NaN
+      if (i < 0 || i + 1 >= static_cast<long>(xs.size())) return std::nan("");
+      const auto u = static_cast<std::size_t>(i);
+      if (!same_segment(u, u + 1)) return std::nan("");
+      return (mu(u + 1) - mu(u)) / (xs[u + 1] - xs[u]);
+    };
+    std::vector<double> bisect;
+    for (std::size_t i = 0; i + 1 < xs.size(); ++i) {
+      const double a = xs[i], b = xs[i + 1], fa = mu(i), fb = mu(i + 1);
+      const double tol = tolerance_at(spec, b);
+      if (b - a <= tol) continue;
+      if ((fa > 0.0) != (fb > 0.0)) {
+        std::uintmax_t iterations = 60;
+        auto width_ok = [&](double l, double u) { return u - l <= tolerance_at(spec, u); };
+        // mu_bar = 0 counts as stable: the root finder must not stop on it.
+        auto signed_mu = [](double v) { return v > 0.0 ? v : std::min(v, -1e-300); };
+        const std::size_t before = samples.size();
+        boost::math::tools::toms748_solve([&](double x) { return signed_mu(sample(x).mu_bar); }, a,
+                                          b, signed_mu(fa), signed_mu(fb), width_ok, iterations);
+        if (samples.size() == before) sample(0.5 * (a + b));
+        changed = true;
+        break;  // the sample list changed: start a new pass
+      }
+      const long li = static_cast<long>(i);
+      double c = -1.0, kink = 0.0;
+      if (same_segment(i, i + 1)) {
+        c = std::max(curvature(li), curvature(li + 1));
+        if (c < 0.0 && (near_resonance(a) || near_resonance(b))) c = 0.0;
+      } else if (std::count_if(cuts.begin(), cuts.end(),
+                               [&](double x) { return x > a && x < b; }) == 1 &&
+                 std::none_of(paired.begin(), paired.end(),
+                              [&](double x) { return x > a && x < b; })) {
+        const double left = curvature(li - 1), right = curvature(li + 2);
+        const double sl = slope(li - 1), sr = slope(li + 1);
+        if (left >= 0.0 && right >= 0.0 && std::isfinite(sl) && std::isfinite(sr)) {
+          c = std::max(left, right);
+          kink = std::abs(sr - sl) * (b - a);
+        }
+      }
+      if (c >= 0.0 && sign_certain(fa, fb, b - a, 2.0 * c, floor + kink)) continue;
+      bisect.push_back(0.5 * (a + b));
+    }
+    if (changed) continue;
+    for (double x : bisect) {
+      sample(x);
+      changed = true;
+    }
+  }
+
+  for (auto& [x, s] : samples) {
+    map.samples.push_back(s);
+    map.unconverged = map.unconverged || s.unconverged;
+  }
+
+  // 4. Unstable intervals.
+  const auto& S = map.samples;
+  auto bp_between = [&](double a, double b, Breakpoint::Kind kind) -> const Breakpoint* {
+    for (const auto& bp : breakpoints)
+      if (bp.kind == kind && bp.x > a && bp.x < b) return &bp;
+    return nullptr;
+  };
+  auto phase_matches = [&](const MapSample& s, const Breakpoint& bp) {
+    const int r = s.critical.summary.ibpa_index;
+    return r == bp.phase_index || (blades % 2 == 0 && (r + blades / 2) % blades == bp.phase_index);
+  };
+  // Kind of the edge between a stable sample `out` and an unstable one `in`.
+  auto edge = [&](std::size_t out, std::size_t in, std::size_t last_in, std::string& detail) {
+    const double a = std::min(S[out].x, S[in].x), b = std::max(S[out].x, S[in].x);
+    if (const Breakpoint* bp = bp_between(a, b, Breakpoint::Kind::transonic)) {
+      std::string changed;
+      const auto& lower = S[out].x < S[in].x ? S[out] : S[in];
+      const auto& upper = S[out].x < S[in].x ? S[in] : S[out];
+      for (std::size_t j = 0; j < lower.strip_models.size() && j < upper.strip_models.size(); ++j)
+        if (lower.strip_models[j] != upper.strip_models[j])
+          changed += (changed.empty() ? "" : "; ") + std::string("strip at span ") +
+                     span_text(lower.strip_span[j]) + ": " + lower.strip_models[j] + " -> " +
+                     upper.strip_models[j];
+      std::ostringstream os;
+      os << "chordwise Mach " << bp->mach_limit << " at span " << span_text(bp->span_fraction);
+      if (!changed.empty()) os << "; " << changed;
+      detail = os.str();
+      return std::string(changed.empty() ? "onset" : "switch");
+    }
+    // A resonance within a few tolerances of the edge, inside the interval,
+    // in the phase of the edge sample's critical mode.
+    const double lo_x = std::min(S[in].x, S[last_in].x), hi_x = std::max(S[in].x, S[last_in].x);
+    for (const auto& bp : breakpoints) {
+      if (bp.kind != Breakpoint::Kind::resonance) continue;
+      if (bp.x < lo_x - side(bp.x) || bp.x > hi_x + side(bp.x)) continue;
+      // A spike's edges lie within a few tolerances of its resonance.
+      if (std::abs(bp.x - S[in].x) > 4.0 * tolerance_at(spec, bp.x)) continue;
+      if (!phase_matches(S[in], bp)) continue;
+      std::ostringstream os;
+      os << "acoustic resonance of the strip at span " << span_text(bp.span_fraction)
+         << " meets IBPA " << std::setprecision(4) << bp.ibpa_deg << " deg at " << bp.x << " ("
+         << std::setprecision(5) << bp.frequency_hz << " Hz)";
+      detail = os.str();
+      return std::string("resonance");
+    }
+    detail.clear();
+    return std::string("onset");
+  };
+  for (std::size_t i = 0; i < S.size();) {
+    if (!(S[i].mu_bar > 0.0)) {
+      ++i;
+      continue;
+    }
+    std::size_t k = i;
+    while (k + 1 < S.size() && S[k + 1].mu_bar > 0.0) ++k;
+    UnstableInterval iv;
+    iv.start = S[i].x;
+    iv.end = S[k].x;
+    iv.width = iv.end - iv.start;
+    iv.start_mu_bar = S[i].mu_bar;
+    iv.start_mode = S[i].critical;
+    std::size_t peak = i;
+    for (std::size_t m = i; m <= k; ++m) {
+      if (S[m].mu_bar > S[peak].mu_bar) peak = m;
+      iv.unconverged = iv.unconverged || S[m].unconverged;
+    }
+    if (i > 0) iv.unconverged = iv.unconverged || S[i - 1].unconverged;
+    if (k + 1 < S.size()) iv.unconverged = iv.unconverged || S[k + 1].unconverged;
+    iv.peak_mu_bar = S[peak].mu_bar;
+    iv.critical = S[peak].critical;
+    std::string start_detail, end_detail;
+    iv.start_kind = i == 0 ? "range_start" : edge(i - 1, i, k, start_detail);
+    iv.end_kind = k + 1 == S.size() ? "range_end" : edge(k + 1, k, i, end_detail);
+    const bool reaches_end = k + 1 == S.size();
+    iv.sustained = (reaches_end || iv.width >= spec.sustained_width) && iv.width >= 0.0;
+    if (iv.start_kind == "range_start" && iv.end_kind == "range_end") {
+      iv.kind = "onset";
+      iv.entered_from = "range";
+      iv.detail = "unstable over the whole range";
+    } else if (iv.start_kind == "range_start" ||
+               (iv.start_kind == "onset" && iv.end_kind == "resonance")) {
+      iv.kind = iv.end_kind;
+      iv.entered_from = "above";
+      iv.detail = end_detail;
+    } else {
+      iv.kind = iv.start_kind;
+      iv.entered_from = "below";
+      iv.detail = start_detail;
+    }
+    map.intervals.push_back(iv);
+    i = k + 1;
+  }
+  for (std::size_t n = 0; n < map.intervals.size(); ++n) {
+    if (map.first < 0) map.first = static_cast<int>(n);
+    if (map.sustained < 0 && map.intervals[n].sustained) map.sustained = static_cast<int>(n);
+  }
+  return map;
+}
+
+}  // namespace astromic::analyses

@@ -1,0 +1,221 @@
+// The stability map along a sweep line (analyses/stability_map.hpp): every
+// unstable interval found and classified, whatever the initial scan.
+//
+// The first tests drive the map with closed-form mu_bar(x) whose intervals
+// are known exactly (a resonance spike, a smooth onset, a hump that touches
+// zero); the others run the cascade (typical section of the paper's blade,
+// Smith and Adamczyk-Goldstein aerodynamics) where the chordwise Mach number
+// of the strip passes 1, a switch of the transonic rule computed here from
+// the velocity triangle independently of the map's own root finder.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "analyses/analysis.hpp"
+#include "analyses/stability_map.hpp"
+#include "plugins/builtin_plugins.hpp"
+#include "test_support.hpp"
+
+using namespace astromic;
+using analyses::Breakpoint;
+using analyses::LineMap;
+using analyses::LineSpec;
+using analyses::MapSample;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Two modes: phase 2 with a smooth onset at `onset` (slope 1e-4 per unit x)
+// and phase 6 with a spike of half-width 0.3 about the resonance at 470.
+constexpr double kResonance = 470.0, kOnset = 560.0;
+
+MapSample two_modes(double x, double hump_height) {
+  const double smooth = 1e-4 * (x - kOnset) + (1e-4 * (kOnset - 550.0) + hump_height) *
+                                                  std::exp(-std::pow((x - 550.0) / 2.0, 2));
+  const double spike = -2e-3 + 4e-3 * std::max(0.0, 1.0 - std::abs(x - kResonance) / 0.6);
+  MapSample s;
+  s.x = x;
+  analyses::CascadeMode a, b;
+  a.summary.mu_bar = smooth;
+  a.summary.ibpa_index = 2;
+  b.summary.mu_bar = spike;
+  b.summary.ibpa_index = 6;
+  s.critical = smooth >= spike ? a : b;
+  s.mu_bar = s.critical.summary.mu_bar;
+  s.least_stable = {s.critical};
+  s.strip_models = {"m"};
+  s.strip_span = {1.0};
+  return s;
+}
+
+LineSpec line(int scan_points) {
+  LineSpec spec;
+  spec.lo = 400.0;
+  spec.hi = 650.0;
+  spec.scan_points = scan_points;
+  spec.tolerance = 1e-3;
+  spec.sustained_width = 0.04 * (spec.hi - spec.lo);
+  return spec;
+}
+
+std::vector<Breakpoint> resonance_at_470() {
+  Breakpoint b;
+  b.kind = Breakpoint::Kind::resonance;
+  b.x = kResonance;
+  b.phase_index = 6;
+  b.ibpa_deg = 360.0 * 6 / 28;
+  return {b};
+}
+
+TEST(StabilityMap, ResonanceSpikeFoundAndClassifiedAndOnsetBehindIt) {
+  // Without the hump: the spike (0.6 wide) then the onset.
+  for (int scan : {6, 20, 80}) {
+    const LineMap map = analyses::map_samples(line(scan), resonance_at_470(), 28,
+                                              [](double x) { return two_modes(x, -1e-3); });
+    ASSERT_EQ(map.intervals.size(), 2u) << "scan " << scan;
+    const auto& spike = map.intervals[0];
+    EXPECT_EQ(spike.kind, "resonance") << spike.detail;
+    EXPECT_FALSE(spike.sustained);
+    EXPECT_NEAR(spike.start, kResonance - 0.3, 0.47);
+    EXPECT_NEAR(spike.end, kResonance + 0.3, 0.47);
+    EXPECT_LT(spike.width, 1.0);
+    EXPECT_EQ(spike.critical.summary.ibpa_index, 6);
+    ASSERT_EQ(map.sustained, 1);
+    const auto& onset = map.intervals[1];
+    EXPECT_EQ(onset.kind, "onset");
+    EXPECT_EQ(onset.entered_from, "below");
+    EXPECT_EQ(onset.end_kind, "range_end");
+    EXPECT_NEAR(onset.start, kOnset, 1e-3 * kOnset);
+    EXPECT_EQ(map.first, 0);
+    // A scan alone (today's search) brackets nothing before the onset; the
+    // map needs a few root brackets beyond its scan.
+    EXPECT_LT(map.evaluations, scan + 40) << "scan " << scan;
+  }
+}
+
+TEST(StabilityMap, HumpThatTouchesZeroIsNotSustained) {
+  // mu_bar reaches +1e-4 (5 times the sample error mu_bar_floor) over about
+  // 1.3 units at x = 550 (the scan of 6 hits it), 10 before the sustained
+  // onset. Today's search reports its start as the boundary.
+  const LineMap map = analyses::map_samples(line(6), resonance_at_470(), 28,
+                                            [](double x) { return two_modes(x, 1e-4); });
+  ASSERT_EQ(map.intervals.size(), 3u);
+  const auto& hump = map.intervals[1];
+  EXPECT_NEAR(hump.start, 549.5, 1.0);
+  EXPECT_LT(hump.width, 2.0);
+  EXPECT_FALSE(hump.sustained);
+  EXPECT_NEAR(hump.peak_mu_bar, 1e-4, 1e-5);
+  ASSERT_EQ(map.sustained, 2);
+  EXPECT_NEAR(map.intervals[2].start, kOnset, 1e-3 * kOnset);
+}
+
+TEST(StabilityMap, SwitchOnlyWhereTheModelsDiffer) {
+  // A jump of mu_bar across zero at x = 500 where the strip's model changes.
+  Breakpoint b;
+  b.kind = Breakpoint::Kind::transonic;
+  b.x = 500.0;
+  b.mach_limit = 1.0;
+  b.span_fraction = 0.9;
+  const auto jump = [](double x) {
+    MapSample s;
+    s.x = x;
+    s.mu_bar = x < 500.0 ? -1e-3 + 1e-6 * (x - 400.0) : 2e-3;
+    s.critical.summary.mu_bar = s.mu_bar;
+    s.strip_models = {x < 500.0 ? "sub (rule a)" : "super (rule b)"};
+    s.strip_span = {0.9};
+    return s;
+  };
+  for (int scan : {6, 20, 80}) {
+    const LineMap map = analyses::map_samples(line(scan), {b}, 28, jump);
+    ASSERT_EQ(map.intervals.size(), 1u);
+    EXPECT_EQ(map.intervals[0].kind, "switch");
+    EXPECT_NEAR(map.intervals[0].start, 500.0, 0.5 * 1e-3 * 500.0);
+    EXPECT_NE(map.intervals[0].detail.find("sub (rule a) -> super (rule b)"), std::string::npos)
+        << map.intervals[0].detail;
+  }
+}
+
+model::Study switch_study(const std::vector<std::string>& overrides) {
+  model::StudyOptions options;
+  options.scan_plugin_directories = false;
+  options.builtins = plugins::builtin_plugin_entries();
+  options.overrides = overrides;
+  options.threads = 1;
+  return model::load_study(std::string(ASTROMIC_TEST_CONFIG_DIR) + "/transonic_rule_jump.toml",
+                           options, analyses::analysis_definitions());
+}
+
+TEST(StabilityMap, TransonicSwitchOfTheCascadeIsClassifiedForAnyScan) {
+  // (At 80 samples one lies where a far-from-critical mode needs more than
+  // the default 30 iterations.)
+  const model::Study study = switch_study({"flutter_boundary.max_iterations=200"});
+  const auto settings = analyses::read_mode_settings(study.analysis_parameters);
+  // Where the chordwise Mach number of the strip is 1, from the velocity
+  // triangle: (Va cos xi + Omega r sin xi) / a0 = 1.
+  const BladeMatrices blade = study.structure->assemble(OperatingPoint{}, BladeModification{});
+  ASSERT_EQ(blade.strips.size(), 1u);
+  const auto& strip = blade.strips[0];
+  const double a0 = study.operating_point.value_or(OperatingPoint{}).speed_of_sound_m_s;
+  const double sonic = (a0 - 0.6 * a0 * std::cos(strip.stagger_rad)) /
+                       (strip.radius_m * std::sin(strip.stagger_rad));
+  std::vector<LineMap> maps;
+  // (6, 20 and 80 on closed-form lines above; here 6 and 20 keep it fast.)
+  for (int scan : {6, 20}) {
+    LineSpec spec;
+    spec.fixed = 0.6;
+    spec.lo = 300.0;
+    spec.hi = 340.0;
+    spec.scan_points = scan;
+    spec.tolerance = 1e-3;
+    spec.sustained_width = 0.04 * 40.0;
+    maps.push_back(analyses::map_line(study, spec, settings));
+  }
+  for (const LineMap& map : maps) {
+    ASSERT_GE(map.sustained, 0);
+    const auto& iv = map.intervals[map.sustained];
+    EXPECT_EQ(iv.kind, "switch") << iv.detail;
+    EXPECT_NEAR(iv.start, sonic, 1e-3 * sonic);
+    EXPECT_NE(iv.detail.find("adamczyk_goldstein"), std::string::npos) << iv.detail;
+    ASSERT_EQ(map.intervals.size(), maps[0].intervals.size());
+    for (std::size_t i = 0; i < map.intervals.size(); ++i) {
+      EXPECT_NEAR(map.intervals[i].start, maps[0].intervals[i].start, 1e-3 * 340.0);
+      EXPECT_NEAR(map.intervals[i].end, maps[0].intervals[i].end, 1e-3 * 340.0);
+      EXPECT_EQ(map.intervals[i].kind, maps[0].intervals[i].kind);
+    }
+  }
+}
+
+}  // namespace
+
+namespace {
+
+using astromic::testing::fresh_dir;
+using astromic::testing::read_text;
+using astromic::testing::run_cli;
+
+// Issue 22, class 3: a boundary whose least stable mode did not converge is
+// never presented as a number without a flag.
+TEST(StabilityMap, UnconvergedBoundaryIsAnErrorOrFlagged) {
+  const fs::path dir = fresh_dir("map_unconverged");
+  const std::string config =
+      std::string(ASTROMIC_SOURCE_DIR) + "/tests/framework/configs/transonic_rule_jump.toml";
+  const auto failed =
+      run_cli("run '" + config + "' -o out --set flutter_boundary.max_iterations=1", dir);
+  EXPECT_EQ(failed.exit_code, 1) << failed.err;
+  EXPECT_FALSE(fs::exists(dir / "out" / "boundary.csv"));
+  const auto flagged = run_cli("run '" + config +
+                                   "' -o out2 --set flutter_boundary.max_iterations=1 --set "
+                                   "flutter_boundary.unconverged_modes=report",
+                               dir);
+  ASSERT_EQ(flagged.exit_code, 0) << flagged.err;
+  EXPECT_NE(flagged.err.find("unconverged"), std::string::npos) << flagged.err;
+  const std::string csv = read_text(dir / "out2" / "boundary.csv");
+  const std::string json = read_text(dir / "out2" / "results.json");
+  EXPECT_EQ(csv.find(",true"), std::string::npos) << csv;  // no unflagged boundary point
+  EXPECT_NE(json.find("\"converged\": false"), std::string::npos);
+  EXPECT_EQ(json.find("\"converged\": true"), std::string::npos);
+}
+
+}  // namespace

@@ -349,7 +349,7 @@ void run_boundary(AnalysisRun& run) {
   std::ostringstream body;
   body << "set title " << plots::quoted("Flutter boundary: " + run.study.name) << "\n"
        << "set xlabel 'rotor speed (rev/min)'\nset ylabel 'axial Mach number at flutter'\n"
-       << "set grid\nset key bottom left\nset offsets graph 0.05, graph 0.05, graph 0.08, graph "
+       << "set grid\nset key below\nset offsets graph 0.05, graph 0.05, graph 0.08, graph "
           "0.08\n";
   std::string extra;
   if (p.has("design_point")) {
@@ -362,13 +362,14 @@ void run_boundary(AnalysisRun& run) {
           "point'";
     }
   }
-  body << "plot 'unstable_intervals.dat' using 1:2:3:4:($5 > 0 ? 0xf4a582 : 0xfddbc7) with "
-          "boxxyerror fs solid 0.6 noborder lc rgb variable title 'unstable (mu > 0; pale: "
-          "narrower than the sustained width)', "
-       << "'boundary.dat' using 1:2 with linespoints lw 2 pt 7 lc rgb '#1f77b4' title "
-          "'sustained boundary', 'switch_points.dat' using 1:2 with points pt 6 ps 2.5 lw 2 lc "
-          "rgb 'black' title 'set by a transonic-rule switch'"
-       << extra << "\n";
+  body
+      << "plot 'unstable_intervals.dat' using 1:2:3:4:($5 > 0 ? 0xf4a582 : 0xfddbc7) with "
+         "boxxyerror fs solid 0.6 noborder lc rgb variable title 'unstable (mu > 0; pale: narrower "
+         "than the sustained width)', "
+      << "'boundary.dat' using 1:2 with linespoints lw 2 pt 7 lc rgb '#1f77b4' title "
+         "'sustained boundary', 'switch_points.dat' using 1:2 with points pt 6 ps 2.5 lw 2 lc "
+         "rgb 'black' title 'set by a transonic-rule switch'"
+      << extra << "\n";
   const auto plot = plots::render(run.out.path(""), "boundary", body.str());
   if (!plot.rendered) run.progress.report(plot.message);
 

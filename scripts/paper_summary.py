@@ -194,10 +194,15 @@ for run in ("campbell", "tuned_design_point", "alternate_mistuned_design_point",
     if not a or not b:
         continue
     if run == "campbell":
-        for ma, mb in zip(a["campbell"]["modes"], b["campbell"]["modes"]):
+        # Paired by label: the bases order the modes differently (2F of
+        # 2-2-2 lies above 1T).
+        by_label = {m["label"]: m for m in b["campbell"]["modes"]}
+        for ma in a["campbell"]["modes"]:
+            mb = by_label.get(ma["label"])
             converged_rows.append(("Campbell %s at 0 / %.0f rad/s (Hz)" % (ma["label"], a["campbell"]["rotor_speed_rad_s"][-1]),
                                    "%.1f / %.1f" % (ma["frequency_hz"][0], ma["frequency_hz"][-1]),
-                                   "%.1f / %.1f (%s)" % (mb["frequency_hz"][0], mb["frequency_hz"][-1], mb["label"])))
+                                   "%.1f / %.1f" % (mb["frequency_hz"][0], mb["frequency_hz"][-1]) if mb
+                                   else "not among the first modes"))
     elif "design_point" in run:
         def dp(r):
             ev = r["eigenvalues"]

@@ -21,6 +21,7 @@ add_library(astromic_framework STATIC
   analyses/campbell.cpp
   analyses/stability.cpp
   analyses/flutter_boundary.cpp
+  analyses/stability_map.cpp
   analyses/section_comparison.cpp
   analyses/flutter_boundary_checks.cpp
   analyses/run_study.cpp

@@ -37,6 +37,25 @@ if(NOT tomlplusplus_FOUND)
   target_include_directories(tomlplusplus::tomlplusplus INTERFACE ${TOMLPP_INCLUDE_DIR})
 endif()
 find_package(Threads REQUIRED)
+# Counter-based random streams of the mistuning statistics (librandom123-dev, headers only).
+find_path(ASTROMIC_RANDOM123_INCLUDE_DIR Random123/philox.h
+          DOC "Random123 headers (Debian: librandom123-dev)" REQUIRED)
+# MPI (Open MPI: libopenmpi-dev) spreads independent work units over ranks;
+# optional: without it, astromic refuses to run as several ranks.
+set(ASTROMIC_MPI AUTO CACHE STRING "Distribute work units with MPI: AUTO, ON or OFF")
+set_property(CACHE ASTROMIC_MPI PROPERTY STRINGS AUTO ON OFF)
+set(ASTROMIC_WITH_MPI OFF)
+if(NOT ASTROMIC_MPI STREQUAL "OFF")
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND)
+    set(ASTROMIC_WITH_MPI ON)
+    message(STATUS "astromic: MPI found: `mpirun -n N astromic run CONFIG` distributes work units")
+  elseif(ASTROMIC_MPI STREQUAL "ON")
+    message(FATAL_ERROR "ASTROMIC_MPI=ON but no MPI found (install libopenmpi-dev openmpi-bin)")
+  else()
+    message(STATUS "astromic: MPI not found (libopenmpi-dev): built without it, runs as one process")
+  endif()
+endif()
 
 set(ASTROMIC_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/plugins)
 set(ASTROMIC_INSTALL_PLUGIN_DIR ${CMAKE_INSTALL_LIBDIR}/astromic/plugins)

@@ -5,7 +5,8 @@ set(bench_links
   bench_smith astromic_smith_core
   bench_ag astromic_ag_core
   bench_solvers astromic_cascade_solvers_static
-  bench_framework astromic_builtins)
+  bench_framework astromic_builtins
+  bench_statistics astromic_builtins)
 list(LENGTH bench_links n)
 math(EXPR last "${n} - 1")
 foreach(i RANGE 0 ${last} 2)

@@ -9,6 +9,7 @@ add_library(astromic_framework STATIC
   model/aero_matrices.cpp
   model/study.cpp
   model/frequency_iteration.cpp
+  model/distributed.cpp
   results/sha256.cpp
   results/json.cpp
   results/results_writer.cpp
@@ -19,12 +20,20 @@ add_library(astromic_framework STATIC
   analyses/campbell.cpp
   analyses/stability.cpp
   analyses/flutter_boundary.cpp
-  analyses/section_comparison.cpp)
+  analyses/section_comparison.cpp
+  analyses/mistuning_statistics.cpp
+  analyses/mistuning_statistics_random.cpp
+  analyses/mistuning_statistics_solver.cpp)
 target_include_directories(astromic_framework PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(astromic_framework PUBLIC BOOST_DLL_USE_STD_FS)
 target_link_libraries(astromic_framework PUBLIC
   astromic::sdk astromic_eigen tomlplusplus::tomlplusplus Boost::headers Threads::Threads ${CMAKE_DL_LIBS})
+target_include_directories(astromic_framework PRIVATE ${ASTROMIC_RANDOM123_INCLUDE_DIR})
+if(ASTROMIC_WITH_MPI)
+  target_link_libraries(astromic_framework PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(astromic_framework PUBLIC ASTROMIC_WITH_MPI)
+endif()
 
 # The statically linked list of plugins, for tests (no loading needed).
 add_library(astromic_builtins STATIC plugins/builtin_plugins.cpp)

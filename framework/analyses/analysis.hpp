@@ -45,5 +45,6 @@ AnalysisEntry campbell_analysis();
 AnalysisEntry stability_analysis();
 AnalysisEntry flutter_boundary_analysis();
 AnalysisEntry section_comparison_analysis();
+AnalysisEntry mistuning_statistics_analysis();
 
 }  // namespace astromic::analyses

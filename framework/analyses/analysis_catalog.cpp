@@ -9,9 +9,9 @@ void Progress::report(const std::string& line) const {
 }
 
 const std::vector<AnalysisEntry>& analysis_catalog() {
-  static const std::vector<AnalysisEntry> catalog = {campbell_analysis(), stability_analysis(),
-                                                     flutter_boundary_analysis(),
-                                                     section_comparison_analysis()};
+  static const std::vector<AnalysisEntry> catalog = {
+      campbell_analysis(), stability_analysis(), flutter_boundary_analysis(),
+      section_comparison_analysis(), mistuning_statistics_analysis()};
   return catalog;
 }
 

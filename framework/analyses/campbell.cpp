@@ -8,6 +8,7 @@
 #include "analyses/analysis.hpp"
 #include "analyses/modal.hpp"
 #include "eigen/mode_tracking.hpp"
+#include "model/distributed.hpp"
 #include "plots/gnuplot.hpp"
 
 namespace astromic::analyses {
@@ -39,10 +40,37 @@ void run_campbell(AnalysisRun& run) {
   std::vector<std::string> labels;
   Eigen::MatrixXcd previous;
   int modes = 0;
+  // The in-vacuo modes at each speed are independent work units (threads,
+  // MPI ranks); the tracking across speeds runs in speed order after.
+  auto solve_speed = [&](std::size_t i) {
+    OperatingPoint at = op;
+    at.rotor_speed_rad_s = speeds[i];
+    const InVacuoModes m = in_vacuo_modes(run.study.structure->assemble(at, BladeModification{}));
+    model::ByteWriter w;
+    const Eigen::Index n = m.omega_rad_s.size();
+    w.integer(n);
+    for (Eigen::Index j = 0; j < n; ++j) w.real(m.omega_rad_s[j]);
+    w.integer(m.shapes.rows());
+    for (Eigen::Index j = 0; j < m.shapes.size(); ++j) w.real(m.shapes.data()[j]);
+    for (const auto& f : m.family_fraction) w.real(f[0]).real(f[1]).real(f[2]);
+    return w.take();
+  };
+  const auto solved = model::distributed_for(
+      static_cast<std::size_t>(points), run.study.threads, solve_speed,
+      [&](std::size_t i) { return "rotor speed " + results::format_number(speeds[i]) + " rad/s"; });
   for (int i = 0; i < points; ++i) {
-    op.rotor_speed_rad_s = speeds[i];
-    const BladeMatrices blade = run.study.structure->assemble(op, BladeModification{});
-    const InVacuoModes m = in_vacuo_modes(blade);
+    InVacuoModes m;
+    {
+      model::ByteReader in(solved[static_cast<std::size_t>(i)]);
+      const Eigen::Index n = in.integer();
+      m.omega_rad_s.resize(n);
+      for (Eigen::Index j = 0; j < n; ++j) m.omega_rad_s[j] = in.real();
+      const Eigen::Index rows = in.integer();
+      m.shapes.resize(rows, n);
+      for (Eigen::Index j = 0; j < m.shapes.size(); ++j) m.shapes.data()[j] = in.real();
+      m.family_fraction.resize(static_cast<std::size_t>(n));
+      for (auto& f : m.family_fraction) f = {in.real(), in.real(), in.real()};
+    }
     const Eigen::MatrixXcd shapes = m.shapes.cast<std::complex<double>>();
     if (i == 0) {
       modes = std::min<int>(wanted, static_cast<int>(m.omega_rad_s.size()));

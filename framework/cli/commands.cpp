@@ -10,6 +10,7 @@
 
 #include "analyses/analysis.hpp"
 #include "build_info.hpp"
+#include "model/distributed.hpp"
 #include "results/sha256.hpp"
 
 namespace astromic::cli {
@@ -165,12 +166,24 @@ int command_run(const std::vector<std::string>& args, const std::string& command
   const fs::path out_dir =
       o.output.empty() ? fs::path("results") / study->name : fs::path(o.output);
   std::optional<results::ResultsWriter> writer;
+  // With MPI only rank 0 writes the results folder; the other ranks write
+  // into a private scratch folder that is never committed.
+  const bool writes = model::world_rank() == 0;
+  bool writer_ok = true;
   try {
-    writer.emplace(out_dir, o.force);
+    if (writes) {
+      writer.emplace(out_dir, o.force);
+    } else {
+      writer.emplace(
+          fs::temp_directory_path() / ("astromic-rank-" + std::to_string(model::world_rank()) +
+                                       "-" + std::to_string(::getpid())),
+          true);
+    }
   } catch (const results::ResultsExistError& e) {
     std::cerr << "astromic run: " << e.what() << "\n";
-    return kExitUsage;
+    writer_ok = false;
   }
+  if (!model::broadcast_flag(writer_ok) || !writer_ok) return kExitUsage;
   const analyses::Progress progress(o.progress || isatty(STDERR_FILENO));
   const analyses::AnalysisEntry* analysis = analyses::find_analysis(study->analysis);
   results::Json results = results::Json::object();
@@ -218,10 +231,12 @@ int command_run(const std::vector<std::string>& args, const std::string& command
   }
   manifest.set("plugins", std::move(plugin_list));
   manifest.set("threads", study->threads);
+  manifest.set("mpi_ranks", model::world_size());
   manifest.set("start_time_utc", iso_time_utc(start));
   manifest.set("end_time_utc", iso_time_utc(std::chrono::system_clock::now()));
   manifest.set("host", host_name());
   writer->write_text("manifest.json", manifest.dump() + "\n");
+  if (!writes) return kExitOk;  // the scratch folder goes with the writer
   writer->commit();
   std::cout << "results written to " << out_dir.string() << "\n";
   return kExitOk;

@@ -8,6 +8,7 @@
 #endif
 
 #include "cli/commands.hpp"
+#include "model/distributed.hpp"
 
 int main(int argc, char** argv) {
   // The aero plugins build and drop many matrices of 0.1-10 MB per strip.
@@ -18,6 +19,18 @@ int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
   mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
 #endif
+  // MPI (when started by mpirun/srun) for the whole run; ranks other than
+  // 0 compute their share of the work units and print nothing.
+  astromic::model::RankSession ranks(argc, argv);
+  if (!ranks.refusal().empty()) {
+    std::cerr << "astromic: " << ranks.refusal() << "\n";
+    return 2;
+  }
+  std::ostream silent(nullptr);
+  if (astromic::model::world_rank() != 0) {
+    std::cout.rdbuf(silent.rdbuf());
+    std::cerr.rdbuf(silent.rdbuf());
+  }
   try {
     return astromic::cli::dispatch(argc, argv);
   } catch (const std::exception& e) {

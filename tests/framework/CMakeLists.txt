@@ -26,3 +26,16 @@ add_test(NAME sdk_example_builds_and_runs
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk_example_test.sh
           ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sdk_example)
 set_tests_properties(sdk_example_builds_and_runs PROPERTIES TIMEOUT 600)
+
+# Mistuning statistics (random stream, aero table, fast sample solve, CLI).
+add_executable(test_mistuning_statistics test_mistuning_statistics.cpp)
+target_link_libraries(test_mistuning_statistics PRIVATE astromic_builtins GTest::gtest_main)
+target_compile_definitions(test_mistuning_statistics PRIVATE
+  ASTROMIC_CLI="$<TARGET_FILE:astromic>" ASTROMIC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(test_mistuning_statistics astromic astromic_plugins)
+gtest_discover_tests(test_mistuning_statistics DISCOVERY_TIMEOUT 60)
+# Two MPI ranks give the same bytes as one process (skipped without MPI).
+add_test(NAME mpi_two_ranks_byte_identical
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_byte_identical.sh $<TARGET_FILE:astromic>
+          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_two_ranks ${ASTROMIC_WITH_MPI})
+set_tests_properties(mpi_two_ranks_byte_identical PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)

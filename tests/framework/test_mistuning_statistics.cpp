@@ -1,0 +1,280 @@
+// Mistuning statistics: the random stream against Random123's published
+// known-answer vector and closed-form quantiles, the Wilson interval
+// against its closed form, the aero table against the aerodynamics it
+// replaces, the fast sample solve against the exact frequency iteration,
+// and the acceptance cases of the analysis (tuned fan at spread 0 flutters
+// with the tuned design point's mu_bar; the alternate pattern does not;
+// results independent of the thread count; one sample rerun on its own).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <regex>
+
+#include "analyses/analysis.hpp"
+#include "analyses/cascade_modes.hpp"
+#include "analyses/mistuning_statistics_random.hpp"
+#include "analyses/mistuning_statistics_solver.hpp"
+#include "plugins/builtin_plugins.hpp"
+#include "test_support.hpp"
+
+using namespace astromic;
+namespace st = astromic::analyses::statistics;
+
+namespace {
+
+const std::string kConfig =
+    std::string(ASTROMIC_SOURCE_DIR) + "/configs/nasa_fan/random_mistuning_statistics.toml";
+
+model::Study load(const std::string& file, const std::vector<std::string>& overrides = {}) {
+  model::StudyOptions options;
+  options.scan_plugin_directories = false;
+  options.builtins = plugins::builtin_plugin_entries();
+  options.overrides = overrides;
+  return model::load_study(file, options, analyses::analysis_definitions());
+}
+
+// A number from results.json by key path "a.b" (first match of each key).
+double json_number(const std::string& text, const std::string& key) {
+  const std::regex pattern("\"" + key + "\": (-?[0-9.eE+-]+)");
+  std::smatch m;
+  if (!std::regex_search(text, m, pattern)) return std::nan("");
+  return std::stod(m[1].str());
+}
+
+}  // namespace
+
+TEST(RandomStream, PhiloxMatchesRandom123KnownAnswer) {
+  // Random123 kat_vectors: philox4x64 10 rounds, counter 0 and key 0.
+  const auto r = st::philox4x64_10({0, 0, 0, 0}, {0, 0});
+  EXPECT_EQ(r[0], 0x16554d9eca36314cULL);
+  EXPECT_EQ(r[1], 0xdb20fe9d672d0fdcULL);
+  EXPECT_EQ(r[2], 0xd7e772cee186176bULL);
+  EXPECT_EQ(r[3], 0x7e68b68aec7ba23bULL);
+}
+
+TEST(RandomStream, NormalQuantileMatchesTabulatedValues) {
+  // Standard tables (Abramowitz & Stegun 26.2): z_0.975 = 1.959963984540054,
+  // z_0.95 = 1.644853626951472, z_0.999 = 3.090232306167813.
+  EXPECT_NEAR(st::normal_quantile(0.975), 1.959963984540054, 1e-13);
+  EXPECT_NEAR(st::normal_quantile(0.05), -1.644853626951472, 1e-13);
+  EXPECT_NEAR(st::normal_quantile(0.999), 3.090232306167813, 1e-12);
+  EXPECT_EQ(st::normal_quantile(0.5), 0.0);
+  for (double p = 1e-12; p < 1.0; p = p < 0.5 ? p * 3.7 : 1.0 - (1.0 - p) / 3.7) {
+    EXPECT_NEAR(st::normal_cdf(st::normal_quantile(p)), p, 1e-14 + 1e-12 * std::min(p, 1 - p)) << p;
+    if (1.0 - p < 1e-10) break;
+  }
+}
+
+TEST(RandomStream, UniformIsOpenAndFactorsFollowTheirLaw) {
+  EXPECT_GT(st::unit_open(0), 0.0);
+  EXPECT_LT(st::unit_open(~0ULL), 1.0);
+  const int n = 20000;
+  for (auto d :
+       {st::Distribution::normal, st::Distribution::truncated_normal, st::Distribution::uniform}) {
+    st::FactorLaw law{d, 0.05, 1.5};
+    const auto f = st::sample_factors(7, 2, 3, n, law);
+    double mean = 0, var = 0, lo = 1e9, hi = -1e9;
+    for (double x : f) {
+      mean += x / n;
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+    for (double x : f) var += (x - mean) * (x - mean) / (n - 1);
+    // Closed-form standard deviations: normal sigma; uniform w / sqrt 3;
+    // normal truncated at c: sigma sqrt(1 - 2 c phi(c) / (2 Phi(c) - 1)).
+    double sd = 0.05;
+    if (d == st::Distribution::uniform) sd = 0.05 / std::sqrt(3.0);
+    if (d == st::Distribution::truncated_normal) {
+      const double c = 1.5, phi = std::exp(-0.5 * c * c) / std::sqrt(2 * M_PI);
+      sd = 0.05 * std::sqrt(1 - 2 * c * phi / (2 * st::normal_cdf(c) - 1));
+    }
+    EXPECT_NEAR(mean, 1.0, 4 * sd / std::sqrt(n)) << st::to_string(d);
+    EXPECT_NEAR(std::sqrt(var), sd, 0.03 * sd) << st::to_string(d);
+    if (d == st::Distribution::truncated_normal) {
+      EXPECT_GE(lo, 1 - 1.5 * 0.05);
+      EXPECT_LE(hi, 1 + 1.5 * 0.05);
+    }
+    if (d == st::Distribution::uniform) {
+      EXPECT_GE(lo, 0.95);
+      EXPECT_LE(hi, 1.05);
+    }
+  }
+  // Spread 0 draws exactly 1; a sample's stream depends only on its indices.
+  for (double x : st::sample_factors(1, 0, 5, 28, st::FactorLaw{st::Distribution::normal, 0.0}))
+    EXPECT_EQ(x, 1.0);
+  EXPECT_EQ(st::sample_factors(1, 3, 5, 28, st::FactorLaw{st::Distribution::normal, 0.02}),
+            st::sample_factors(1, 3, 5, 28, st::FactorLaw{st::Distribution::normal, 0.02}));
+  EXPECT_NE(st::sample_factors(1, 3, 5, 28, st::FactorLaw{st::Distribution::normal, 0.02}),
+            st::sample_factors(1, 3, 6, 28, st::FactorLaw{st::Distribution::normal, 0.02}));
+}
+
+TEST(Statistics, WilsonIntervalMatchesClosedForms) {
+  // k = 0: [0, z^2 / (n + z^2)]; k = n: [n / (n + z^2), 1].
+  const double z2 = 1.959963984540054 * 1.959963984540054;
+  auto [lo0, hi0] = st::wilson(0, 10);
+  EXPECT_NEAR(lo0, 0.0, 1e-15);
+  EXPECT_NEAR(hi0, z2 / (10 + z2), 1e-14);
+  auto [lo1, hi1] = st::wilson(10, 10);
+  EXPECT_NEAR(lo1, 10 / (10 + z2), 1e-14);
+  EXPECT_NEAR(hi1, 1.0, 1e-15);
+  // Wilson (1927) example in Newcombe (Stat. Med. 1998) Table I: 81/263 -> 0.2553, 0.3662.
+  auto [lo, hi] = st::wilson(81, 263);
+  EXPECT_NEAR(lo, 0.2553, 5e-5);
+  EXPECT_NEAR(hi, 0.3662, 5e-5);
+  EXPECT_DOUBLE_EQ(st::percentile({1, 2, 3, 4, 5}, 0.5), 3.0);
+  EXPECT_DOUBLE_EQ(st::percentile({1, 2, 3, 4}, 0.05), 1.15);
+}
+
+TEST(Statistics, AeroTableReproducesTheAerodynamics) {
+  const model::Study study = load(kConfig);
+  const OperatingPoint op = *study.operating_point;
+  const BladeMatrices blade = study.structure->assemble(op, BladeModification{});
+  const int n = study.structure->geometry().blade_count;
+  const double omega0 = 1391.1;
+  const st::AeroTable table(study, blade, op, n, 0.85 * omega0, 1.15 * omega0, 1e-6);
+  std::cout << "aero table: " << table.pieces() << " pieces, " << table.evaluations()
+            << " evaluations, rough share " << table.rough_fraction() << ", error estimate "
+            << table.error_estimate() << "\n";
+  EXPECT_LT(table.rough_fraction(), 0.05);
+  double worst = 0, worst_slope = 0, scale = 0;
+  int checked = 0;
+  for (double ratio = 0.8513; ratio < 1.15; ratio += 0.0157) {
+    const double w = ratio * omega0;
+    if (!table.contains(w)) continue;
+    ++checked;
+    std::vector<Eigen::MatrixXcd> a, da;
+    table.evaluate(w, a, &da);
+    const auto exact = study.aero->build(blade, op, n, w);
+    const double h = 1e-3 * omega0;
+    const auto up = study.aero->build(blade, op, n, w + h),
+               down = study.aero->build(blade, op, n, w - h);
+    for (int r = 0; r < n; ++r) {
+      scale = std::max(scale, exact[r].cwiseAbs().maxCoeff());
+      worst = std::max(worst, (a[r] - exact[r]).cwiseAbs().maxCoeff());
+      worst_slope =
+          std::max(worst_slope, (da[r] * (2 * h) - (up[r] - down[r])).cwiseAbs().maxCoeff());
+    }
+  }
+  EXPECT_GT(checked, 12);
+  EXPECT_LT(worst / scale, 1e-5);
+  // Central difference error ~ h^2 A''' / 6: loose.
+  EXPECT_LT(worst_slope / scale, 1e-4);
+}
+
+TEST(Statistics, FastSampleSolveMatchesExactFrequencyIteration) {
+  const model::Study study = load(kConfig);
+  const OperatingPoint op = *study.operating_point;
+  const int n = study.structure->geometry().blade_count;
+  const double omega0 = 1391.1;
+  const BladeMatrices nominal = study.structure->assemble(op, BladeModification{});
+  const st::AeroTable table(study, nominal, op, n, 0.85 * omega0, 1.15 * omega0, 1e-6);
+  st::SampleSolveSettings settings;
+  settings.modes = analyses::read_mode_settings(study.analysis_parameters);
+  for (int sample = 0; sample < 2; ++sample) {
+    const auto f =
+        st::sample_factors(11, 1, sample, n, st::FactorLaw{st::Distribution::normal, 0.03});
+    std::vector<BladeMatrices> blades;
+    for (int b = 0; b < n; ++b) {
+      BladeModification m;
+      m.property_scale["GJ"] = f[b];
+      blades.push_back(study.structure->assemble(op, m));
+    }
+    const auto fast = st::least_stable_mode(study, op, omega0, blades, MistuningSymmetry::general,
+                                            &table, settings);
+    // Exact: every torsion mode iterated with full solves and exact aero.
+    model::AssembledCascade cascade{blades, MistuningSymmetry::general};
+    CascadeProblem problem;
+    const auto start = model::solve_cascade(study, cascade, op, omega0, omega0, &problem);
+    std::vector<CascadeEigenpair> chosen;
+    for (const auto& p : start) {
+      const auto s = analyses::summarize(p, problem, blades);
+      if (s.family == ModeFamily::torsion && s.nu_bar > 0.7 && s.nu_bar < 1.3) chosen.push_back(p);
+    }
+    const auto iterated =
+        model::iterate_frequencies(study, cascade, op, omega0, chosen, settings.modes.iteration);
+    double exact = -1e300;
+    for (const auto& m : iterated) {
+      ASSERT_TRUE(m.converged);
+      exact = std::max(exact, analyses::summarize(m.pair, problem, blades).mu_bar);
+    }
+    std::cout << "sample " << sample << ": fast " << fast.summary.mu_bar << " exact " << exact
+              << " (" << fast.modes_iterated << " of " << chosen.size() << " modes iterated)\n";
+    ASSERT_TRUE(fast.found && fast.converged);
+    EXPECT_NEAR(fast.summary.mu_bar, exact, 2e-4);
+    EXPECT_NEAR(fast.summary.mu_bar, exact, 1e-6) << "both iterate the same fixed point";
+  }
+}
+
+TEST(Statistics, AcceptanceAtSpreadZeroAndIndependentOfThreads) {
+  using astromic::testing::fresh_dir;
+  using astromic::testing::read_text;
+  using astromic::testing::run_cli;
+  const auto dir = fresh_dir("mistuning_statistics");
+  const std::string small =
+      " --set mistuning_statistics.samples=3 --set 'mistuning_statistics.spreads=[0.0, 0.03]'";
+  auto one = run_cli("run '" + kConfig + "' -o one --threads 1" + small, dir);
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  auto two = run_cli("run '" + kConfig + "' -o two --threads 2" + small, dir);
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  for (const char* file : {"results.json", "samples.csv", "statistics.csv"})
+    EXPECT_EQ(read_text(dir / "one" / file), read_text(dir / "two" / file)) << file;
+  auto tuned = run_cli("run '" + std::string(ASTROMIC_SOURCE_DIR) +
+                           "/configs/nasa_fan/tuned_design_point.toml' -o tuned",
+                       dir);
+  ASSERT_EQ(tuned.exit_code, 0) << tuned.err;
+  const std::string tuned_json = read_text(dir / "tuned" / "results.json");
+  const double tuned_mu =
+      json_number(tuned_json.substr(tuned_json.find("\"least_stable\"")), "mu_bar");
+  ASSERT_GT(tuned_mu, 0.0) << "the tuned fan flutters at the design point (paper Fig. 5)";
+  // statistics.csv rows: tuned spread 0, tuned 0.03, alternate 0, alternate 0.03.
+  const std::string csv = read_text(dir / "one" / "statistics.csv");
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream lines(csv);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::istringstream cell(line);
+    for (std::string c; std::getline(cell, c, ',');) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  ASSERT_EQ(rows.size(), 5u) << csv;
+  const auto& head = rows[0];
+  auto col = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(head.begin(), head.end(), name) - head.begin());
+  };
+  EXPECT_EQ(rows[1][col("pattern")], "tuned");
+  EXPECT_EQ(std::stod(rows[1][col("p_flutter")]), 1.0);
+  EXPECT_NEAR(std::stod(rows[1][col("mu_bar_mean")]), tuned_mu, 1e-6);
+  EXPECT_NEAR(std::stod(rows[1][col("mu_bar_nominal")]), tuned_mu, 1e-6);
+  EXPECT_EQ(rows[3][col("pattern")], "alternate");
+  EXPECT_EQ(std::stod(rows[3][col("p_flutter")]), 0.0);
+  EXPECT_LT(std::stod(rows[3][col("mu_bar_p95")]), 0.0);
+
+  // Unit 4 (tuned, spread 0.03, sample 1) rerun on its own as a plain
+  // stability run, exact frequency iteration: same mu_bar as its row.
+  auto rerun = run_cli(
+      "run '" + kConfig + "' -o rerun" + small + " --set mistuning_statistics.sample=4", dir);
+  ASSERT_EQ(rerun.exit_code, 0) << rerun.err;
+  const std::string rerun_json = read_text(dir / "rerun" / "results.json");
+  const double rerun_mu =
+      json_number(rerun_json.substr(rerun_json.find("\"least_stable\"")), "mu_bar");
+  const std::string samples = read_text(dir / "one" / "samples.csv");
+  std::istringstream sample_lines(samples);
+  std::string line;
+  std::vector<std::string> sample_head, row4;
+  while (std::getline(sample_lines, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::istringstream cell(line);
+    for (std::string c; std::getline(cell, c, ',');) cells.push_back(c);
+    if (sample_head.empty()) {
+      sample_head = cells;
+    } else if (cells[0] == "4") {
+      row4 = cells;
+    }
+  }
+  ASSERT_FALSE(row4.empty());
+  const auto mu_col =
+      std::find(sample_head.begin(), sample_head.end(), "mu_bar") - sample_head.begin();
+  EXPECT_NEAR(std::stod(row4[static_cast<std::size_t>(mu_col)]), rerun_mu, 1e-6);
+}

@@ -92,7 +92,7 @@ std::vector<ParameterSpec> statistics_parameters() {
   p.push_back(spec("aero_table_frequency_ratio", T::real_array, "1",
                    ParameterValue{std::vector<double>{0.85, 1.15}}, 0.01, 100.0,
                    "[min, max] of omega / omega0 covered by the table"));
-  p.push_back(spec("aero_table_tolerance", T::real, "1", ParameterValue{1e-6}, 1e-12, 1e-2,
+  p.push_back(spec("aero_table_tolerance", T::real, "1", ParameterValue{1e-4}, 1e-12, 1e-2,
                    "relative interpolation error at which the table stops refining"));
   return p;
 }

@@ -65,7 +65,7 @@ AeroTable::AeroTable(const model::Study& study, const BladeMatrices& blade,
 void AeroTable::fit(const model::Study& study, const BladeMatrices& blade, const OperatingPoint& op,
                     double lo, double hi, double tolerance) {
   constexpr int kCoarse = 9, kFine = 17;
-  constexpr double kMinWidth = 1e-3;
+  constexpr double kMinWidth = 1e-2;
   const double mid = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
   Eigen::MatrixXcd values(static_cast<Eigen::Index>(blade_count_) * dofs_ * dofs_, kFine);
   for (int k = 0; k < kFine; ++k) {
@@ -352,8 +352,8 @@ SampleMode least_stable_mode(const model::Study& study, const OperatingPoint& op
     const std::complex<double> g = g0 + slope[c] * (omega - omega0);
     // A path through a rough piece (an acoustic resonance) can change
     // mu_bar far more than the first-order prediction says: always iterated.
-    const bool rough = !use_table || !table->smooth_between(std::min(omega0, omega) * 0.995,
-                                                            std::max(omega0, omega) * 1.005);
+    const bool rough = use_table && !table->smooth_between(std::min(omega0, omega) * 0.995,
+                                                           std::max(omega0, omega) * 1.005);
     candidates.push_back({chosen[c], omega, g, -root_of_gamma(g).imag(), rough});
   }
   std::stable_sort(candidates.begin(), candidates.end(),

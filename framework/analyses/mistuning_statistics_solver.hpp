@@ -21,7 +21,7 @@ namespace astromic::analyses::statistics {
 /// a piece is accepted when the interpolant on 9 Chebyshev-Lobatto nodes
 /// matches the aerodynamics at the 8 nodes added by refining to 17 to
 /// `tolerance` (relative to the largest entry), and then interpolates on
-/// the 17; otherwise it is halved, down to a width of 1e-3 of the centre
+/// the 17; otherwise it is halved, down to a width of 1e-2 of the centre
 /// frequency. The pieces that never pass (around an acoustic resonance,
 /// where the loads are not smooth in frequency) are marked rough: there the
 /// aerodynamics are evaluated exactly.

@@ -19,7 +19,7 @@ rm -rf "$work"
 mkdir -p "$work"
 cd "$work"
 stats=$src/configs/nasa_fan/random_mistuning_statistics.toml
-small=(--threads 1 --set mistuning_statistics.samples=2
+small=(--threads 1 --set mistuning_statistics.samples=2 --set mistuning_statistics.aero_table=false
        --set "mistuning_statistics.spreads=[0.0, 0.03]")
 "$cli" run "$stats" -o serial "${small[@]}" > /dev/null
 "${mpirun[@]}" "$cli" run "$stats" -o ranks "${small[@]}" > /dev/null
@@ -40,6 +40,7 @@ done
 set +e
 "${mpirun[@]}" "$cli" run "$stats" -o failed --threads 1 --set mistuning_statistics.samples=4 \
   --set "mistuning_statistics.spreads=[0.5]" --set 'mistuning_statistics.intentional=["tuned"]' \
+  --set mistuning_statistics.aero_table=false \
   > failed.out 2> failed.err
 code=$?
 set -e

@@ -19,6 +19,11 @@
 #include "model/strip_flow.hpp"
 #include "plots/gnuplot.hpp"
 
+// OpenBLAS splits a call over its own threads only when no other call is
+// running, so with samples on several threads its rounding would depend on
+// timing; one OpenBLAS thread per call keeps every sample bit-reproducible.
+extern "C" void openblas_set_num_threads(int);
+
 namespace astromic::analyses {
 
 namespace {
@@ -551,6 +556,7 @@ void run_statistics(AnalysisRun& run) {
     return;
   }
 
+  openblas_set_num_threads(1);
   statistics::SampleSolveSettings solve_settings;
   solve_settings.modes = s.modes;
   const std::size_t count = unit_count(s);

@@ -36,9 +36,9 @@ for f in results.json campbell.csv; do
   cmp campbell_serial/$f campbell_ranks/$f
 done
 
-# sigma = 50 %: some blade draws a GJ factor <= 0 in most samples.
+# sigma = 50 %: a GJ factor <= 0 (z < -2) in about half the samples (not in 0-3).
 set +e
-"${mpirun[@]}" "$cli" run "$stats" -o failed --threads 1 --set mistuning_statistics.samples=4 \
+"${mpirun[@]}" "$cli" run "$stats" -o failed --threads 1 --set mistuning_statistics.samples=12 \
   --set "mistuning_statistics.spreads=[0.5]" --set 'mistuning_statistics.intentional=["tuned"]' \
   --set mistuning_statistics.aero_table=false \
   > failed.out 2> failed.err

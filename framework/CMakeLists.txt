@@ -11,6 +11,7 @@ add_library(astromic_framework STATIC
   model/aero_matrices.cpp
   model/study.cpp
   model/frequency_iteration.cpp
+  model/distributed.cpp
   results/sha256.cpp
   results/json.cpp
   results/results_writer.cpp
@@ -27,12 +28,20 @@ add_library(astromic_framework STATIC
   analyses/run_study.cpp
   analyses/sensitivities.cpp
   analyses/sensitivities_analysis.cpp
-  analyses/mistuning_design.cpp)
+  analyses/mistuning_design.cpp
+  analyses/mistuning_statistics.cpp
+  analyses/mistuning_statistics_random.cpp
+  analyses/mistuning_statistics_solver.cpp)
 target_include_directories(astromic_framework PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(astromic_framework PUBLIC BOOST_DLL_USE_STD_FS)
 target_link_libraries(astromic_framework PUBLIC
   astromic::sdk astromic_eigen tomlplusplus::tomlplusplus Boost::headers Threads::Threads ${CMAKE_DL_LIBS})
+target_include_directories(astromic_framework PRIVATE ${ASTROMIC_RANDOM123_INCLUDE_DIR})
+if(ASTROMIC_WITH_MPI)
+  target_link_libraries(astromic_framework PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(astromic_framework PUBLIC ASTROMIC_WITH_MPI)
+endif()
 
 # NLopt (found at the top level) for the mistuning_design analysis; optional:
 # without it that analysis reports that it is not built in.

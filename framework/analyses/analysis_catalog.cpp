@@ -23,9 +23,13 @@ void record_convergence(AnalysisRun& run, const std::vector<std::string>& unconv
 }
 
 const std::vector<AnalysisEntry>& analysis_catalog() {
-  static const std::vector<AnalysisEntry> catalog = {
-      campbell_analysis(),           stability_analysis(),     flutter_boundary_analysis(),
-      section_comparison_analysis(), sensitivities_analysis(), mistuning_design_analysis()};
+  static const std::vector<AnalysisEntry> catalog = {campbell_analysis(),
+                                                     stability_analysis(),
+                                                     flutter_boundary_analysis(),
+                                                     section_comparison_analysis(),
+                                                     sensitivities_analysis(),
+                                                     mistuning_design_analysis(),
+                                                     mistuning_statistics_analysis()};
   return catalog;
 }
 

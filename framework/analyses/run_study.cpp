@@ -4,11 +4,13 @@
 
 #include <astromic/version.hpp>
 #include <ctime>
+#include <exception>
 #include <iostream>
 #include <optional>
 
 #include "build_info.hpp"
 #include "config/input_file.hpp"
+#include "model/distributed.hpp"
 #include "results/sha256.hpp"
 
 namespace astromic::analyses {
@@ -96,6 +98,7 @@ results::Json manifest_json(const model::Study& study, const RunRequest& request
   }
   manifest.set("plugins", std::move(plugin_list));
   manifest.set("threads", study.threads);
+  manifest.set("mpi_ranks", model::world_size());
   manifest.set("start_time_utc", iso_time_utc(start));
   manifest.set("end_time_utc", iso_time_utc(std::chrono::system_clock::now()));
   manifest.set("host", host_name());
@@ -119,22 +122,44 @@ void run_study(model::Study& study, const RunRequest& request) {
   const auto start = std::chrono::system_clock::now();
   std::vector<fs::path> config_files;
   for (const auto& file : study.doc.files_read()) config_files.emplace_back(file);
-  results::ResultsWriter writer(request.output_dir, request.force, config_files);
+  // With MPI only rank 0 writes the results folder; the other ranks compute
+  // their share into a private scratch folder that is never committed. All
+  // ranks learn whether rank 0 may write before any work starts.
+  const bool writes = model::world_rank() == 0;
+  std::optional<results::ResultsWriter> writer;
+  std::exception_ptr refused;
+  try {
+    if (writes) {
+      writer.emplace(request.output_dir, request.force, config_files);
+    } else {
+      writer.emplace(
+          fs::temp_directory_path() / ("astromic-rank-" + std::to_string(model::world_rank()) +
+                                       "-" + std::to_string(::getpid())),
+          true);
+    }
+  } catch (const results::ResultsDestinationError&) {
+    refused = std::current_exception();
+  }
+  if (!model::broadcast_flag(!refused)) {
+    if (refused) std::rethrow_exception(refused);
+    throw results::ResultsDestinationError("rank 0 cannot write the results folder");
+  }
   const Progress progress(request.progress);
   const AnalysisEntry* analysis = find_analysis(study.analysis);
   if (!analysis) throw std::logic_error("no analysis named '" + study.analysis + "'");
   results::Json results = results::Json::object();
   results.set("name", study.name);
   results.set("analysis", study.analysis);
-  writer.write_text("config.resolved.toml", study.resolved_toml());
-  AnalysisRun run{study, writer, results, progress};
+  writer->write_text("config.resolved.toml", study.resolved_toml());
+  AnalysisRun run{study, *writer, results, progress};
   progress.report("running " + study.analysis + " for " + study.name);
   if (request.report_work_units) report_work_units(study);
   analysis->run(run);
-  writer.write_text("results.json", results.dump() + "\n");
-  writer.write_manifest(manifest_json(study, request, start));
+  writer->write_text("results.json", results.dump() + "\n");
+  writer->write_manifest(manifest_json(study, request, start));
+  if (!writes) return;  // the scratch folder goes with the writer
   try {
-    writer.commit();
+    writer->commit();
   } catch (const std::exception& e) {
     throw ResultsCommitError("the results could not be moved into " + request.output_dir.string() +
                              ": " + e.what());

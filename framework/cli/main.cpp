@@ -9,6 +9,7 @@
 #endif
 
 #include "cli/commands.hpp"
+#include "model/distributed.hpp"
 
 int main(int argc, char** argv) {
   // The aero plugins build and drop many matrices of 0.1-10 MB per strip.
@@ -23,6 +24,18 @@ int main(int argc, char** argv) {
   // worker per core when it is loaded, which happens after this point; the
   // framework runs its own threads, so BLAS must not add any.
   setenv("OPENBLAS_NUM_THREADS", "1", 1);
+  // MPI (when started by mpirun/srun) for the whole run; ranks other than
+  // 0 compute their share of the work units and print nothing.
+  astromic::model::RankSession ranks(argc, argv);
+  if (!ranks.refusal().empty()) {
+    std::cerr << "astromic: " << ranks.refusal() << "\n";
+    return 2;
+  }
+  std::ostream silent(nullptr);
+  if (astromic::model::world_rank() != 0) {
+    std::cout.rdbuf(silent.rdbuf());
+    std::cerr.rdbuf(silent.rdbuf());
+  }
   try {
     return astromic::cli::dispatch(argc, argv);
   } catch (const std::exception& e) {

@@ -120,10 +120,11 @@ TEST(HonestResults, NanFromBuiltInAeroAndSolverIsAnErrorNamingThePlugin) {
       << solver;
 }
 
-// One frequency iteration cannot reach a tolerance of 1e-12.
+// One frequency iteration cannot reach a tolerance of 1e-12 (the fixed-point
+// scan, which would find the fixed point anyway, is off).
 std::string unconverged_config(const std::string& mode) {
   return replace(base_config(), "families = [\"flap\", \"torsion\"]",
-                 "families = [\"flap\", \"torsion\"]\nmax_iterations = 1\n"
+                 "families = [\"flap\", \"torsion\"]\nmax_iterations = 1\nfixed_point_scan = false\n"
                  "iteration_tolerance = 1e-12\nunconverged_modes = \"" +
                      mode + "\"");
 }

@@ -202,11 +202,11 @@ TEST(StabilityMap, UnconvergedBoundaryIsAnErrorOrFlagged) {
   const std::string config =
       std::string(ASTROMIC_SOURCE_DIR) + "/tests/framework/configs/transonic_rule_jump.toml";
   const auto failed =
-      run_cli("run '" + config + "' -o out --set flutter_boundary.max_iterations=1", dir);
+      run_cli("run '" + config + "' -o out --set flutter_boundary.max_iterations=1 --set flutter_boundary.fixed_point_scan=false", dir);
   EXPECT_EQ(failed.exit_code, 1) << failed.err;
   EXPECT_FALSE(fs::exists(dir / "out" / "boundary.csv"));
   const auto flagged = run_cli("run '" + config +
-                                   "' -o out2 --set flutter_boundary.max_iterations=1 --set "
+                                   "' -o out2 --set flutter_boundary.max_iterations=1 --set flutter_boundary.fixed_point_scan=false --set "
                                    "flutter_boundary.unconverged_modes=report",
                                dir);
   ASSERT_EQ(flagged.exit_code, 0) << flagged.err;

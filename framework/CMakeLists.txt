@@ -16,6 +16,7 @@ add_library(astromic_framework STATIC
   plots/gnuplot.cpp
   analyses/analysis_catalog.cpp
   analyses/modal.cpp
+  analyses/mode_shapes.cpp
   analyses/cascade_modes.cpp
   analyses/campbell.cpp
   analyses/stability.cpp

@@ -2,6 +2,8 @@
 // and plots into the results folder and fills results.json.
 #pragma once
 
+#include <chrono>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,10 +19,19 @@ class Progress {
   explicit Progress(bool enabled) : enabled_(enabled) {}
   void report(const std::string& line) const;
   bool enabled() const { return enabled_; }
+  /// "WHAT: done/total (P %), about T left": the estimate extrapolates the
+  /// time since the first step() call of this Progress (done counted from it).
+  void step(const std::string& what, long done, long total) const;
 
  private:
   bool enabled_ = false;
+  mutable std::optional<std::chrono::steady_clock::time_point> first_step_;
+  mutable long first_done_ = 0;
 };
+
+/// "done/total (P %), about T left" (T as "12 s", "3 min", "1.5 h"); the
+/// estimate is left out until one step has taken measurable time.
+std::string progress_text(double elapsed_s, long done_since_start, long done, long total);
 
 struct AnalysisRun {
   model::Study& study;

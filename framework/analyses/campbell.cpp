@@ -7,6 +7,7 @@
 
 #include "analyses/analysis.hpp"
 #include "analyses/modal.hpp"
+#include "analyses/mode_shapes.hpp"
 #include "eigen/mode_tracking.hpp"
 #include "plots/gnuplot.hpp"
 
@@ -64,7 +65,7 @@ void run_campbell(AnalysisRun& run) {
       next.col(id) = shapes.col(j);
     }
     previous = next;
-    run.progress.report("campbell: " + std::to_string(i + 1) + "/" + std::to_string(points));
+    run.progress.step("campbell", i + 1, points);
   }
 
   results::CsvTable csv;
@@ -100,6 +101,11 @@ void run_campbell(AnalysisRun& run) {
   }
   campbell.set("modes", std::move(list));
   campbell.set("engine_orders", results::Json::numbers(engine_orders));
+  // Shapes of the tracked modes at the top speed (mode ids as above).
+  campbell.set("mode_shapes", write_spanwise_mode_shapes(
+                                  run, previous, labels, "mode_shapes",
+                                  "Mode shapes at " + std::to_string(std::lround(stop * kRpmPerRadS)) +
+                                      " rev/min: " + run.study.name));
   run.results.set("campbell", std::move(campbell));
 
   double top_hz = 0;

@@ -96,6 +96,7 @@ EigenSummary summarize(const CascadeEigenpair& pair, const CascadeProblem& probl
     }
   }
   s.ibpa_deg = 360.0 * s.ibpa_index / n_blades;
+  s.blade_coordinates = pair.blade_coordinates;
   std::array<double, 3> energy{};
   s.blade_participation.resize(n_blades);
   double largest = 0.0;

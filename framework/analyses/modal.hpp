@@ -42,6 +42,7 @@ struct EigenSummary {
   ModeFamily family = ModeFamily::torsion;
   std::array<double, 3> family_fraction{};
   std::vector<double> blade_participation;  ///< per blade, max 1
+  Eigen::VectorXcd blade_coordinates;       ///< the eigenvector q, blade-major (mode shapes)
 };
 
 /// sqrt(gamma) on the branch with non-negative real part (nu_bar >= 0).

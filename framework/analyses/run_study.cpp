@@ -72,7 +72,8 @@ std::string input_sha256(const fs::path& file) {
 }
 
 results::Json manifest_json(const model::Study& study, const RunRequest& request,
-                            std::chrono::system_clock::time_point start) {
+                            std::chrono::system_clock::time_point start,
+                            const std::string& resolved_toml) {
   results::Json manifest = results::ResultsWriter::manifest_header();
   manifest.set("astromic_version", ASTROMIC_VERSION);
   manifest.set("git_commit", ASTROMIC_GIT_COMMIT);
@@ -88,6 +89,8 @@ results::Json manifest_json(const model::Study& study, const RunRequest& request
   manifest.set("config_files", std::move(configs));
   if (!request.config_file.empty())
     manifest.set("config_sha256", input_sha256(request.config_file));
+  // The config as run (after --set and includes): config.resolved.toml.
+  manifest.set("effective_config_sha256", results::sha256_hex(resolved_toml));
   results::Json plugin_list = results::Json::array();
   for (const auto& use : study.uses) {
     results::Json p = plugin_json(*use.record);
@@ -124,15 +127,17 @@ void run_study(model::Study& study, const RunRequest& request) {
   const AnalysisEntry* analysis = find_analysis(study.analysis);
   if (!analysis) throw std::logic_error("no analysis named '" + study.analysis + "'");
   results::Json results = results::Json::object();
+  results.set("schema_version", kResultsSchemaVersion);
   results.set("name", study.name);
   results.set("analysis", study.analysis);
-  writer.write_text("config.resolved.toml", study.resolved_toml());
+  const std::string resolved_toml = study.resolved_toml();
+  writer.write_text("config.resolved.toml", resolved_toml);
   AnalysisRun run{study, writer, results, progress};
   progress.report("running " + study.analysis + " for " + study.name);
   if (request.report_work_units) report_work_units(study);
   analysis->run(run);
   writer.write_text("results.json", results.dump() + "\n");
-  writer.write_manifest(manifest_json(study, request, start));
+  writer.write_manifest(manifest_json(study, request, start, resolved_toml));
   try {
     writer.commit();
   } catch (const std::exception& e) {

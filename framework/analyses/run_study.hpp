@@ -13,6 +13,10 @@
 
 namespace astromic::analyses {
 
+/// results.json "schema_version": raised when a key changes meaning or is
+/// removed (adding keys keeps it). 2: mode shapes, blade participation.
+inline constexpr int kResultsSchemaVersion = 2;
+
 struct RunRequest {
   std::filesystem::path output_dir;
   bool force = false;                 ///< replace an existing results folder

@@ -6,6 +6,7 @@
 
 #include "analyses/analysis.hpp"
 #include "analyses/cascade_modes.hpp"
+#include "analyses/mode_shapes.hpp"
 #include "model/strip_flow.hpp"
 #include "plots/gnuplot.hpp"
 
@@ -99,6 +100,7 @@ void run_stability(AnalysisRun& run) {
   }
   write_root_locus(run, r);
   write_participation(run, r);
+  write_cascade_mode_shapes(run, r);
 }
 
 }  // namespace

@@ -27,8 +27,10 @@ usage: astromic COMMAND [options]
 
 commands:
   run CONFIG [-o DIR] [--set KEY=VALUE]... [--force] [--progress]
+             [--threads N]
                       run the analysis a config names; results in DIR
-                      (default results/<config name>/)
+                      (default results/<config name>/); N worker threads
+                      (default: the config's `threads`, else all cores)
   check CONFIG [--set KEY=VALUE]...
                       validate a config (and its plugins) without running it
   plugins [--kind KIND] [--json]
@@ -38,7 +40,9 @@ commands:
                --stagger-deg X --ibpa-deg SIGMA --pivot A [--json] [-o DIR]
                       cascade aero coefficients; any number may be a sweep
                       START:STOP:STEP (then a CSV and a plot are written)
-  help [COMMAND]      this text, or a command's options
+  config-reference    every config key, analysis and plugin parameter
+                      (markdown; docs/configs.md is its output)
+  help [COMMAND]      this text, or a command's options (also COMMAND --help)
   --version           version, git commit and SDK ABI
 
 exit codes: 0 success, 1 the analysis failed (e.g. no convergence),
@@ -194,6 +198,16 @@ int command_check(const std::vector<std::string>& args) {
       std::cout << "  [" << use.section << "] " << use.record->descriptor.name << " "
                 << use.record->descriptor.version << "  (" << use.record->file << ")\n";
     }
+    // What the structural plugin derived from its input (e.g. normalised
+    // section properties of a blade given in SI).
+    if (study.structure) {
+      std::string summary = study.structure->summary();
+      for (std::size_t start = 0; start < summary.size();) {
+        const std::size_t end = std::min(summary.find('\n', start), summary.size());
+        std::cout << "    " << summary.substr(start, end - start) << "\n";
+        start = end + 1;
+      }
+    }
     return kExitOk;
   } catch (const config::ConfigError& e) {
     print_config_error(e);
@@ -244,13 +258,18 @@ int command_run(const std::vector<std::string>& args, const std::string& command
   return kExitOk;
 }
 
-int command_plugins(const std::vector<std::string>& args) {
-  std::string kind_name;
-  bool json = false;
+po::options_description plugins_options(std::string& kind_name, bool& json) {
   po::options_description desc("options");
   desc.add_options()("kind", po::value(&kind_name),
                      "structural_model | aero_model | mistuning_pattern | solver")(
       "json", po::bool_switch(&json), "machine-readable output");
+  return desc;
+}
+
+int command_plugins(const std::vector<std::string>& args) {
+  std::string kind_name;
+  bool json = false;
+  po::options_description desc = plugins_options(kind_name, json);
   try {
     po::variables_map vm;
     po::store(po::command_line_parser(args).options(desc).style(kStyle).run(), vm);
@@ -402,6 +421,72 @@ int command_config_reference() {
   return kExitOk;
 }
 
+const std::vector<std::string>& command_names() {
+  static const std::vector<std::string> names = {
+      "run", "check", "plugins", "describe", "coefficients", "config-reference", "help"};
+  return names;
+}
+
+// `astromic help COMMAND` and `astromic COMMAND --help`: usage and options.
+int command_help(const std::string& command) {
+  ConfigOptions o;
+  if (command == "run") {
+    std::cout << "usage: astromic run CONFIG [-o DIR] [--set KEY=VALUE]... [--force] [--progress] "
+                 "[--threads N]\n\nruns the analysis the config names; results in DIR (default "
+                 "results/<config name>/)\n\n"
+              << config_options(o, true) << "\nanalyses (the config's `analysis` key):\n";
+    for (const auto& a : analyses::analysis_catalog()) {
+      std::cout << "  " << a.definition.name << "  " << a.definition.description << "\n";
+      for (const auto& p : a.definition.parameters) {
+        std::cout << "      [" << a.definition.name << "] " << p.name << " (" << to_string(p.type)
+                  << (p.unit.empty() ? "" : ", " + p.unit) << ")  " << p.description << "\n";
+      }
+    }
+    return kExitOk;
+  }
+  if (command == "check") {
+    std::cout << "usage: astromic check CONFIG [--set KEY=VALUE]...\n\nvalidates a config and "
+                 "its plugins without running it; prints the plugins used and what the "
+                 "structural model derived from its input\n\n"
+              << config_options(o, false);
+    return kExitOk;
+  }
+  if (command == "plugins") {
+    std::string kind;
+    bool json = false;
+    std::cout << "usage: astromic plugins [--kind KIND] [--json]\n\nlists the plugins found, "
+                 "where, and the files refused (with the reason)\n\n"
+              << plugins_options(kind, json);
+    return kExitOk;
+  }
+  if (command == "describe") {
+    std::cout << "usage: astromic describe PLUGIN\n\nprints a plugin's parameters (name, type, "
+                 "unit, default, range, description)\n";
+    return kExitOk;
+  }
+  if (command == "coefficients") {
+    std::cout << "usage: astromic coefficients --aero NAME --mach M --reduced-frequency K "
+                 "--gap-chord S --stagger-deg X --ibpa-deg SIGMA --pivot A [--json] [-o DIR]\n\n"
+                 "cascade aero coefficients; any number may be a sweep START:STOP:STEP\n\n";
+    return command_coefficients({"--help"}, "");
+  }
+  if (command == "config-reference") {
+    std::cout << "usage: astromic config-reference\n\nprints every top-level key, analysis and "
+                 "plugin parameter as markdown (docs/configs.md is this output); no options\n";
+    return kExitOk;
+  }
+  if (command == "help") {
+    std::cout << "usage: astromic help [COMMAND]\n\nthe general help, or COMMAND's usage and "
+                 "options; commands: run, check, plugins, describe, coefficients, "
+                 "config-reference, help\n";
+    return kExitOk;
+  }
+  const std::string hint = config::did_you_mean(command, command_names());
+  std::cerr << "astromic help: unknown command '" << command << "'"
+            << (hint.empty() ? "" : " (did you mean '" + hint + "'?)") << "\n";
+  return kExitUsage;
+}
+
 int dispatch(int argc, char** argv) {
   if (!environment_valid()) return kExitUsage;
   std::vector<std::string> args(argv + 1, argv + argc);
@@ -419,21 +504,17 @@ int dispatch(int argc, char** argv) {
     return kExitOk;
   }
   if (command == "help" || command == "--help" || command == "-h") {
-    if (!rest.empty() && rest[0] == "run") {
-      std::cout << "astromic run CONFIG [-o DIR] [--set KEY=VALUE]... [--force] [--progress]\n\n"
-                   "analyses (the config's `analysis` key):\n";
-      for (const auto& a : analyses::analysis_catalog()) {
-        std::cout << "  " << a.definition.name << "  " << a.definition.description << "\n";
-        for (const auto& p : a.definition.parameters) {
-          std::cout << "      [" << a.definition.name << "] " << p.name << " (" << to_string(p.type)
-                    << (p.unit.empty() ? "" : ", " + p.unit) << ")  " << p.description << "\n";
-        }
-      }
-      return kExitOk;
+    if (!rest.empty()) {
+      return command_help(rest[0] == "--help" || rest[0] == "-h" ? "help" : rest[0]);
     }
-    if (!rest.empty() && rest[0] == "coefficients") return command_coefficients({"--help"}, "");
     std::cout << kGeneralHelp;
     return kExitOk;
+  }
+  const auto& names = command_names();
+  if (std::find(names.begin(), names.end(), command) != names.end() &&
+      std::any_of(rest.begin(), rest.end(),
+                  [](const std::string& a) { return a == "--help" || a == "-h"; })) {
+    return command_help(command);
   }
   if (command == "run") return command_run(rest, command_line);
   if (command == "check") return command_check(rest);
@@ -441,8 +522,7 @@ int dispatch(int argc, char** argv) {
   if (command == "describe") return command_describe(rest);
   if (command == "coefficients") return command_coefficients(rest, command_line);
   if (command == "config-reference") return command_config_reference();
-  const std::string hint = config::did_you_mean(
-      command, {"run", "check", "plugins", "describe", "coefficients", "help"});
+  const std::string hint = config::did_you_mean(command, command_names());
   std::cerr << "astromic: unknown command '" << command << "'"
             << (hint.empty() ? "" : " (did you mean '" + hint + "'?)") << "\n\n"
             << kGeneralHelp;

@@ -214,6 +214,44 @@ void BeamModel::build() {
   for (Term& t : terms_) t.matrix = 0.5 * (t.matrix + t.matrix.transpose()).eval();
 }
 
+astromic::ModeShapeBasis BeamModel::shape_basis(const std::vector<double>& span_fractions) const {
+  const int n = dof_count();
+  const int nf = options_.flap_modes;
+  const int ne = options_.edge_modes;
+  const int nt = options_.torsion_modes;
+  const double b_ref = sections_.definition().reference.reference_semichord_m;
+  const auto stations = static_cast<Eigen::Index>(span_fractions.size());
+  astromic::ModeShapeBasis basis;
+  basis.span_fractions = span_fractions;
+  basis.flap_m = Eigen::MatrixXd::Zero(stations, n);
+  basis.edge_m = Eigen::MatrixXd::Zero(stations, n);
+  basis.torsion_rad = Eigen::MatrixXd::Zero(stations, n);
+  for (Eigen::Index k = 0; k < stations; ++k) {
+    const double eta = span_fractions[static_cast<std::size_t>(k)];
+    if (!(eta >= 0.0 && eta <= 1.0)) {
+      throw astromic::ParameterError("span_fractions", "span fractions must lie in [0, 1]");
+    }
+    const SectionProperties s = sections_.at(eta);
+    basis.semichord_m.push_back(s.semichord_m);
+    const double sin_xi = std::sin(s.pretwist_rad);
+    const double cos_xi = std::cos(s.pretwist_rad);
+    for (int j = 0; j < nf; ++j) {
+      const double u = b_ref * CantileverFunction(j + 1)(eta).value;
+      basis.flap_m(k, j) = sin_xi * u;
+      basis.edge_m(k, j) = cos_xi * u;
+    }
+    for (int j = 0; j < ne; ++j) {
+      const double w = b_ref * CantileverFunction(j + 1)(eta).value;
+      basis.flap_m(k, nf + j) = cos_xi * w;
+      basis.edge_m(k, nf + j) = -sin_xi * w;
+    }
+    for (int j = 0; j < nt; ++j) {
+      basis.torsion_rad(k, nf + ne + j) = torsion_function(j + 1, eta).value;
+    }
+  }
+  return basis;
+}
+
 astromic::BladeGeometry BeamModel::geometry() const {
   const BladeReference& ref = sections_.definition().reference;
   return {ref.blade_count, ref.hub_radius_m, ref.tip_radius_m};

@@ -46,6 +46,10 @@ class BeamModel {
                                    const astromic::BladeModification& modification = {}) const;
 
   astromic::BladeGeometry geometry() const;
+  /// The Galerkin functions along the span, resolved normal to / along the
+  /// local chord like the strips' plunge (h = u sin xi + w cos xi, g = u
+  /// cos xi - w sin xi). Throws ParameterError for a fraction outside [0, 1].
+  astromic::ModeShapeBasis shape_basis(const std::vector<double>& span_fractions) const;
   /// "EIxx", "EIzz", "GJ", "EA", "EB1", "EB2", "m", "e", "eA", "kA", "km1", "km2".
   static const std::vector<std::string>& property_names();
 

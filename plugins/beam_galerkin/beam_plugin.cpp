@@ -13,6 +13,15 @@ std::vector<std::string> BeamGalerkinModel::property_names() const {
   return BeamModel::property_names();
 }
 
+astromic::ModeShapeBasis BeamGalerkinModel::shape_basis(
+    const std::vector<double>& span_fractions) const {
+  return model_.shape_basis(span_fractions);
+}
+
+std::string BeamGalerkinModel::summary() const {
+  return normalised_summary(model_.sections().definition());
+}
+
 astromic::BladeMatrices BeamGalerkinModel::assemble(const astromic::OperatingPoint& op,
                                                     const astromic::BladeModification& mod) const {
   return model_.assemble(op.rotor_speed_rad_s, mod);
@@ -84,7 +93,13 @@ std::vector<astromic::ParameterSpec> beam_parameters() {
 }
 
 astromic::Plugin* create_beam_galerkin(const astromic::ParameterSet& parameters) {
-  const BladeDefinition blade = parse_blade_definition(parameters.subset("blade"));
+  BladeDefinition blade;
+  try {
+    blade = parse_blade_definition(parameters.subset("blade"));
+  } catch (const astromic::ParameterError& e) {
+    // Keys of the blade table are relative to it; the host locates "blade.<key>".
+    throw astromic::ParameterError("blade." + e.key(), e.what());
+  }
   const BeamOptions options = parse_beam_options(parameters);
   return new BeamGalerkinModel(blade, options);
 }
@@ -96,7 +111,8 @@ const astromic::PluginEntry& beam_galerkin_entry() {
   static const astromic::PluginEntry entry{
       {"beam_galerkin", astromic::PluginKind::structural_model, "1.0.0",
        "Kaza-Kielb pretwisted rotating beam (coupled flap-edge-torsion), Galerkin on cantilever "
-       "modes",
+       "modes; mistunable properties (mistuning.property): EIxx, EIzz, GJ, EA, EB1, EB2, m, e, "
+       "eA, kA, km1, km2",
        astromic::beam::beam_parameters()},
       &astromic::beam::create_beam_galerkin};
   return entry;

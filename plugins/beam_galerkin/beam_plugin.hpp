@@ -17,6 +17,8 @@ class BeamGalerkinModel final : public astromic::StructuralModel {
   std::vector<std::string> property_names() const override;
   astromic::BladeMatrices assemble(const astromic::OperatingPoint& op,
                                    const astromic::BladeModification& mod) const override;
+  astromic::ModeShapeBasis shape_basis(const std::vector<double>& span_fractions) const override;
+  std::string summary() const override;
 
   const BeamModel& model() const { return model_; }
 

@@ -2,6 +2,7 @@
 
 #include <astromic/errors.hpp>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 namespace astromic::beam {
@@ -77,6 +78,39 @@ const std::vector<ReferenceSpec>& reference_specs() {
   return specs;
 }
 
+// Dimensional rows of section_units = "SI" (SectionProperties' meaning).
+struct SiRowSpec {
+  const char* name;
+  const char* unit;
+  bool positive;
+  const char* description;
+};
+
+const std::vector<SiRowSpec>& si_row_specs() {
+  static const std::vector<SiRowSpec> specs = {
+      {"chord_m", "m", true, "chord 2b (give chord_m or semichord_m)"},
+      {"semichord_m", "m", true, "semichord b"},
+      {"EIxx_N_m2", "N m^2", true, "flatwise bending stiffness (about the chord line)"},
+      {"EIzz_N_m2", "N m^2", true, "edgewise bending stiffness (about the chord normal)"},
+      {"GJ_N_m2", "N m^2", true, "torsional stiffness"},
+      {"EA_N", "N", true, "axial stiffness (optional, informative)"},
+      {"EB1_N_m4", "N m^4", true, "E B1, pretwist-torsion stiffening (optional)"},
+      {"EB2_N_m3", "N m^3", false, "E B2, bending-torsion coupling (optional)"},
+      {"mass_kg_m", "kg/m", true, "mass per unit length"},
+      {"polar_inertia_kg_m", "kg m", true,
+       "mass polar moment of inertia per unit length about the elastic axis, m km^2 (give it "
+       "or km1_m and km2_m; with it, km2^2 = I/m - km1^2)"},
+      {"km1_m", "m", true,
+       "mass radius of gyration about the chord line (default 0 with "
+       "polar_inertia_kg_m)"},
+      {"km2_m", "m", true, "mass radius of gyration about the chord normal"},
+      {"e_m", "m", false, "mass centroid aft of the elastic axis (optional)"},
+      {"eA_m", "m", false, "area centroid (tension axis) aft of the elastic axis (optional)"},
+      {"kA_m", "m", true, "polar radius of gyration of the area about the elastic axis (optional)"},
+  };
+  return specs;
+}
+
 std::string join(const std::string& prefix, const std::string& name) {
   return prefix.empty() ? name : prefix + "." + name;
 }
@@ -107,11 +141,24 @@ std::vector<astromic::ParameterSpec> blade_definition_parameters(const std::stri
     spec.required = true;
     specs.push_back(std::move(spec));
   }
+  {
+    ParameterSpec spec = make_spec(
+        join(prefix, "section_units"), ParameterType::string, "",
+        "\"normalised\": the paper's reference quantities and nondimensional sections.* rows "
+        "(Kaza & Kielb Table I/II); \"SI\": dimensional sections.*_<unit> rows, converted by "
+        "the plugin (docs/theory/beam.md)");
+    spec.default_value = std::string("normalised");
+    spec.choices = {"normalised", "SI"};
+    specs.push_back(std::move(spec));
+  }
   for (const ReferenceSpec& ref : reference_specs()) {
+    const bool geometric =
+        std::string(ref.name) == "hub_radius_m" || std::string(ref.name) == "tip_radius_m";
     ParameterSpec spec =
-        make_spec(join(prefix, ref.name), ParameterType::real, ref.unit, ref.description);
+        make_spec(join(prefix, ref.name), ParameterType::real, ref.unit,
+                  std::string(ref.description) + (geometric ? "" : " (normalised input only)"));
     spec.minimum = 0.0;
-    spec.required = true;
+    spec.required = geometric;
     specs.push_back(std::move(spec));
   }
   {
@@ -125,14 +172,22 @@ std::vector<astromic::ParameterSpec> blade_definition_parameters(const std::stri
     specs.push_back(std::move(spec));
   }
   for (const RowSpec& row : row_specs()) {
-    std::string description = std::string(row.description) + " (one value per station" +
-                              (row.required ? ")" : "; empty: zero)");
+    const bool shared = std::string(row.name) == "elastic_axis";  // both input forms
+    std::string description =
+        std::string(row.description) + " (one value per station" +
+        (row.required ? "; required for normalised input)" : "; empty: zero)");
     ParameterSpec spec = make_spec(join(prefix, std::string("sections.") + row.name),
                                    ParameterType::real_array, "1", std::move(description));
     if (std::isfinite(row.minimum)) spec.minimum = row.minimum;
-    if (std::string(row.name) == "elastic_axis") spec.maximum = 1.0;
-    spec.required = row.required;
+    if (shared) spec.maximum = 1.0;
     if (!row.required) spec.default_value = std::vector<double>{};
+    specs.push_back(std::move(spec));
+  }
+  for (const SiRowSpec& row : si_row_specs()) {
+    ParameterSpec spec =
+        make_spec(join(prefix, std::string("sections.") + row.name), ParameterType::real_array,
+                  row.unit, std::string(row.description) + " (section_units = \"SI\")");
+    if (row.positive) spec.minimum = 0.0;
     specs.push_back(std::move(spec));
   }
   {
@@ -224,19 +279,191 @@ void validate_blade_definition(const BladeDefinition& definition) {
   }
 }
 
+namespace {
+
+std::vector<double> si_row(const astromic::ParameterSet& blade, const std::string& name,
+                           std::size_t stations) {
+  const std::string key = "sections." + name;
+  if (!blade.has(key)) return {};
+  std::vector<double> values = blade.get_real_array(key);
+  if (values.size() != stations) {
+    throw ParameterError(key, key + " has " + std::to_string(values.size()) +
+                                  " values but sections.eta has " + std::to_string(stations));
+  }
+  for (double v : values) {
+    if (!std::isfinite(v)) throw ParameterError(key, key + " values must be finite");
+  }
+  return values;
+}
+
+std::vector<double> required_si_row(const astromic::ParameterSet& blade, const std::string& name,
+                                    std::size_t stations) {
+  const std::string key = "sections." + name;
+  if (!blade.has(key)) {
+    throw ParameterError(key, "missing required key " + key + " (section_units = \"SI\")");
+  }
+  std::vector<double> values = si_row(blade, name, stations);
+  for (double v : values) {
+    if (!(v > 0.0)) throw ParameterError(key, key + " values must be positive");
+  }
+  return values;
+}
+
+std::vector<double> divided(std::vector<double> values, double reference) {
+  for (double& v : values) v /= reference;
+  return values;
+}
+
+// SI sections -> the normalised form. References (docs/theory/beam.md):
+// b_R = b, E Ixx0 = EIxx, G J0 = GJ, m0 = m at the first station, km0 = b_R
+// (r_alpha0 = 1), E A0 = EA at the first station (1 N without EA). Only
+// these products enter the model, so E = 1 Pa and A0 = E A0 / E carry them;
+// BladeSections::at() multiplies back, and the physics does not depend on
+// the choice (only rounding, ~1e-16).
+void convert_si_sections(const astromic::ParameterSet& blade, BladeDefinition& definition) {
+  for (const ReferenceSpec& spec : reference_specs()) {
+    const std::string name = spec.name;
+    if (name != "hub_radius_m" && name != "tip_radius_m" && blade.has(name)) {
+      throw ParameterError(name, name +
+                                     " is a normalised-input reference; with section_units = "
+                                     "\"SI\" the plugin chooses the references");
+    }
+  }
+  for (const RowSpec& row : row_specs()) {
+    const std::string key = std::string("sections.") + row.name;
+    if (key != "sections.elastic_axis" && blade.has(key) && !blade.get_real_array(key).empty()) {
+      throw ParameterError(key, key +
+                                    " is a normalised row; with section_units = \"SI\" give "
+                                    "the dimensional rows (e.g. sections." +
+                                    row.name + "_...)");
+    }
+  }
+  const std::size_t n = definition.sections.eta.size();
+  std::vector<double> semichord = si_row(blade, "semichord_m", n);
+  const std::vector<double> chord = si_row(blade, "chord_m", n);
+  if (!semichord.empty() && !chord.empty()) {
+    throw ParameterError("sections.chord_m",
+                         "give sections.chord_m or sections.semichord_m, not both");
+  }
+  if (semichord.empty()) {
+    if (chord.empty()) {
+      throw ParameterError("sections.semichord_m",
+                           "missing required key sections.semichord_m (or sections.chord_m)");
+    }
+    semichord = chord;
+    for (double& b : semichord) b *= 0.5;
+  }
+  for (double b : semichord) {
+    if (!(b > 0.0)) throw ParameterError("sections.semichord_m", "semichords must be positive");
+  }
+  const std::vector<double> EIxx = required_si_row(blade, "EIxx_N_m2", n);
+  const std::vector<double> EIzz = required_si_row(blade, "EIzz_N_m2", n);
+  const std::vector<double> GJ = required_si_row(blade, "GJ_N_m2", n);
+  const std::vector<double> mass = required_si_row(blade, "mass_kg_m", n);
+  const std::vector<double> EA = si_row(blade, "EA_N", n);
+  std::vector<double> km1 = si_row(blade, "km1_m", n);
+  std::vector<double> km2 = si_row(blade, "km2_m", n);
+  const std::vector<double> polar = si_row(blade, "polar_inertia_kg_m", n);
+  if (!polar.empty()) {
+    if (!km2.empty()) {
+      throw ParameterError("sections.km2_m",
+                           "give sections.polar_inertia_kg_m or sections.km2_m, not both");
+    }
+    if (km1.empty()) km1.assign(n, 0.0);
+    km2.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double km2_sq = polar[i] / mass[i] - km1[i] * km1[i];
+      if (!(km2_sq >= 0.0)) {
+        throw ParameterError(
+            "sections.polar_inertia_kg_m",
+            "polar inertia / mass per length is below km1^2 at station " + std::to_string(i + 1));
+      }
+      km2[i] = std::sqrt(km2_sq);
+    }
+  } else {
+    if (km1.empty()) {
+      throw ParameterError("sections.km1_m",
+                           "missing required key sections.km1_m (or sections.polar_inertia_kg_m)");
+    }
+    if (km2.empty()) {
+      throw ParameterError("sections.km2_m",
+                           "missing required key sections.km2_m (or sections.polar_inertia_kg_m)");
+    }
+  }
+  BladeReference& ref = definition.reference;
+  const double span_m = ref.tip_radius_m - ref.hub_radius_m;
+  if (!(span_m > 0.0))
+    throw ParameterError("tip_radius_m", "tip radius must exceed the hub radius");
+  const double b_ref = semichord[0];
+  const double EI0 = EIxx[0];
+  const double GJ0 = GJ[0];
+  const double m0 = mass[0];
+  const double EA0 = EA.empty() || !(EA[0] > 0.0) ? 1.0 : EA[0];
+  ref.reference_semichord_m = b_ref;
+  ref.youngs_modulus_pa = 1.0;
+  ref.reference_ixx_m4 = EI0;
+  ref.shear_modulus_pa = 1.0;
+  ref.reference_j_m4 = GJ0;
+  ref.reference_area_m2 = EA0;
+  ref.density_kg_m3 = m0 / EA0;
+  ref.reference_radius_of_gyration = 1.0;
+  SectionTable& t = definition.sections;
+  t.semichord = divided(semichord, b_ref);
+  t.EIxx = divided(EIxx, EI0);
+  t.EIzz = divided(EIzz, EI0);
+  t.GJ = divided(GJ, GJ0);
+  t.m = divided(mass, m0);
+  t.EA = divided(EA, EA0);
+  t.EB1 = divided(si_row(blade, "EB1_N_m4", n), GJ0 * span_m * span_m);
+  t.EB2 = divided(si_row(blade, "EB2_N_m3", n), GJ0 * span_m);
+  t.km1 = divided(km1, b_ref);
+  t.km2 = divided(km2, b_ref);
+  t.e = divided(si_row(blade, "e_m", n), b_ref);
+  t.eA = divided(si_row(blade, "eA_m", n), b_ref);
+  t.kA = divided(si_row(blade, "kA_m", n), b_ref);
+}
+
+}  // namespace
+
 BladeDefinition parse_blade_definition(const astromic::ParameterSet& blade) {
   BladeDefinition definition;
   definition.reference.blade_count = static_cast<int>(blade.get_int("blade_count"));
-  for (const ReferenceSpec& spec : reference_specs()) {
-    definition.reference.*spec.field = blade.get_real(spec.name);
+  const std::string units =
+      blade.has("section_units") ? blade.get_string("section_units") : "normalised";
+  if (units != "normalised" && units != "SI") {
+    throw ParameterError("section_units", "section_units must be \"normalised\" or \"SI\"");
   }
   definition.sections.eta = blade.get_real_array("sections.eta");
-  for (const RowSpec& row : row_specs()) {
-    const std::string key = std::string("sections.") + row.name;
-    if (blade.has(key)) {
-      definition.sections.*row.row = blade.get_real_array(key);
-    } else if (row.required) {
-      throw ParameterError(key, "missing required blade table row " + key);
+  if (units == "SI") {
+    definition.reference.hub_radius_m = blade.get_real("hub_radius_m");
+    definition.reference.tip_radius_m = blade.get_real("tip_radius_m");
+    convert_si_sections(blade, definition);
+    if (blade.has("sections.elastic_axis")) {
+      definition.sections.elastic_axis = blade.get_real_array("sections.elastic_axis");
+    }
+  } else {
+    for (const ReferenceSpec& spec : reference_specs()) {
+      if (!blade.has(spec.name)) {
+        throw ParameterError(spec.name, std::string("missing required key ") + spec.name + " (" +
+                                            spec.description + ")");
+      }
+      definition.reference.*spec.field = blade.get_real(spec.name);
+    }
+    for (const SiRowSpec& row : si_row_specs()) {
+      const std::string key = std::string("sections.") + row.name;
+      if (blade.has(key)) {
+        throw ParameterError(key, key +
+                                      " is an SI row: set section_units = \"SI\" (and give "
+                                      "every section property in SI)");
+      }
+    }
+    for (const RowSpec& row : row_specs()) {
+      const std::string key = std::string("sections.") + row.name;
+      if (blade.has(key)) {
+        definition.sections.*row.row = blade.get_real_array(key);
+      } else if (row.required) {
+        throw ParameterError(key, "missing required blade table row " + key);
+      }
     }
   }
   const std::string law = blade.has("pretwist.law") ? blade.get_string("pretwist.law") : "atan";
@@ -336,6 +563,33 @@ double BladeSections::tension_per_speed_squared(double eta) const {
   const double m0 = ref.density_kg_m3 * ref.reference_area_m2;
   // int_r^RT m r dr with r = L (e_H + s), dr = L ds.
   return m0 * span_m_ * span_m_ * m_.integral_times_linear(eta, 1.0, hub_ratio_, 1.0);
+}
+
+std::string normalised_summary(const BladeDefinition& definition) {
+  const BladeReference& ref = definition.reference;
+  auto number = [](double v) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.6g", v);
+    return std::string(buffer);
+  };
+  std::string out = "normalised blade (" + std::to_string(ref.blade_count) + " blades, R_H " +
+                    number(ref.hub_radius_m) + " m, R_T " + number(ref.tip_radius_m) + " m)\n";
+  out += "references: b_R " + number(ref.reference_semichord_m) + " m, E Ixx0 " +
+         number(ref.youngs_modulus_pa * ref.reference_ixx_m4) + " N m^2, G J0 " +
+         number(ref.shear_modulus_pa * ref.reference_j_m4) + " N m^2, m0 " +
+         number(ref.density_kg_m3 * ref.reference_area_m2) + " kg/m, E A0 " +
+         number(ref.youngs_modulus_pa * ref.reference_area_m2) + " N, km0 " +
+         number(ref.reference_radius_of_gyration * ref.reference_semichord_m) + " m\n";
+  auto row = [&](const char* name, const std::vector<double>& values) {
+    std::string line = std::string(name) + " =";
+    if (values.empty()) return line + " 0\n";
+    for (double v : values) line += " " + number(v);
+    return line + "\n";
+  };
+  const SectionTable& t = definition.sections;
+  out += row("eta", t.eta);
+  for (const RowSpec& spec : row_specs()) out += row(spec.name, t.*spec.row);
+  return out;
 }
 
 BladeDefinition kaza_kielb_fan_blade() {

@@ -117,6 +117,10 @@ void validate_blade_definition(const BladeDefinition& definition);
 /// (empty prefix: no prefix).
 std::vector<astromic::ParameterSpec> blade_definition_parameters(const std::string& prefix);
 
+/// The reference quantities and normalised section rows, one line each
+/// (what `astromic check` prints for the structure).
+std::string normalised_summary(const BladeDefinition& definition);
+
 /// The fan blade of Kaza & Kielb (1988), Tables I and II, with the OCR
 /// corrections documented in configs/nasa_fan/blade.toml.
 BladeDefinition kaza_kielb_fan_blade();

@@ -128,6 +128,19 @@ std::vector<std::string> TypicalSection::property_names() const {
   return names;
 }
 
+ModeShapeBasis TypicalSection::shape_basis(const std::vector<double>&) const {
+  const SectionState s = state(OperatingPoint{});
+  ModeShapeBasis basis;
+  basis.span_fractions = {s.span_fraction};
+  basis.semichord_m = {s.semichord_m};
+  basis.flap_m = Eigen::MatrixXd::Zero(1, 2);
+  basis.flap_m(0, 0) = s.semichord_m;
+  basis.edge_m = Eigen::MatrixXd::Zero(1, 2);
+  basis.torsion_rad = Eigen::MatrixXd::Zero(1, 2);
+  basis.torsion_rad(0, 1) = 1.0;
+  return basis;
+}
+
 BladeMatrices TypicalSection::assemble(const OperatingPoint& op,
                                        const BladeModification& mod) const {
   std::map<std::string, double> source_scales;
@@ -301,7 +314,9 @@ const PluginEntry& typical_section_entry() {
   static const PluginEntry entry{
       PluginDescriptor{"typical_section", PluginKind::structural_model, "1.0.0",
                        "Two-DOF (plunge, pitch) typical section per blade, given directly or "
-                       "derived from a beam blade at one span station",
+                       "derived from a beam blade at one span station; mistunable properties "
+                       "(mistuning.property): omega_h, omega_alpha, mass_ratio, x_alpha, r_alpha "
+                       "(derived_from_blade: also EIxx, EIzz, GJ, EA, EB1, EB2)",
                        all_parameters()},
       &create_plugin};
   return entry;

@@ -63,6 +63,9 @@ class TypicalSection final : public StructuralModel {
   BladeGeometry geometry() const override { return geometry_; }
   std::vector<std::string> property_names() const override;
   BladeMatrices assemble(const OperatingPoint& op, const BladeModification& mod) const override;
+  /// A rigid section has one station (its own span fraction, whatever is
+  /// asked): flap = b per unit h/b, torsion = 1 per unit alpha, no edge.
+  ModeShapeBasis shape_basis(const std::vector<double>& span_fractions) const override;
   /// The unmodified section at `op`.
   SectionState state(const OperatingPoint& op) const { return state_(op, {}); }
 

@@ -7,6 +7,8 @@ namespace astromic {
 Plugin::~Plugin() = default;
 AeroModel::~AeroModel() = default;
 StructuralModel::~StructuralModel() = default;
+ModeShapeBasis StructuralModel::shape_basis(const std::vector<double>&) const { return {}; }
+std::string StructuralModel::summary() const { return {}; }
 MistuningPattern::~MistuningPattern() = default;
 CascadeSolver::~CascadeSolver() = default;
 

@@ -59,6 +59,87 @@ astromic::ParameterSet read_simple_toml(const std::string& path) {
   return set;
 }
 
+// The NASA fan given in SI section properties (blade_si.toml, computed from
+// Tables I/II) and in the paper's normalised form (blade.toml) is one blade:
+// the in-vacuo frequencies agree to rounding, whatever references the SI
+// conversion chose (they differ from Table II's: b_R = root semichord, ...).
+TEST(BladeSiToml, SameFrequenciesAsNormalisedInput) {
+  const BladeDefinition normalised =
+      parse_blade_definition(read_simple_toml(ASTROMIC_BEAM_BLADE_TOML));
+  const BladeDefinition si = parse_blade_definition(read_simple_toml(ASTROMIC_BEAM_BLADE_SI_TOML));
+  EXPECT_NE(si.reference.reference_semichord_m, normalised.reference.reference_semichord_m);
+  BeamOptions options;
+  options.flap_modes = 3;
+  options.edge_modes = 2;
+  options.torsion_modes = 3;
+  const BeamModel a(normalised, options);
+  const BeamModel b(si, options);
+  for (double speed : {0.0, 446.8, 900.0}) {
+    const NaturalModes ma = natural_modes(a.assemble(speed));
+    const NaturalModes mb = natural_modes(b.assemble(speed));
+    for (Eigen::Index k = 0; k < ma.frequency_rad_s.size(); ++k) {
+      EXPECT_NEAR(mb.frequency_rad_s[k] / ma.frequency_rad_s[k], 1.0, 1e-10)
+          << "speed " << speed << " mode " << k;
+    }
+  }
+  // Dimensional properties agree at any station (not only the table's).
+  for (double eta : {0.0, 0.3, 0.77, 1.0}) {
+    const SectionProperties pa = BladeSections(normalised).at(eta);
+    const SectionProperties pb = BladeSections(si).at(eta);
+    EXPECT_NEAR(pb.EIzz_N_m2 / pa.EIzz_N_m2, 1.0, 1e-12);
+    EXPECT_NEAR(pb.km1_m / pa.km1_m, 1.0, 1e-12);
+    EXPECT_NEAR(pb.EB1_N_m4 / pa.EB1_N_m4, 1.0, 1e-12);
+    EXPECT_NEAR(pb.mass_kg_m / pa.mass_kg_m, 1.0, 1e-12);
+  }
+}
+
+TEST(BladeSiToml, ChordPolarInertiaAndMixedUnitsErrors) {
+  astromic::ParameterSet set = read_simple_toml(ASTROMIC_BEAM_BLADE_SI_TOML);
+  const BladeDefinition base = parse_blade_definition(set);
+  // chord instead of semichord, polar inertia instead of km2.
+  std::vector<double> chord = set.get_real_array("sections.semichord_m");
+  std::vector<double> polar = set.get_real_array("sections.mass_kg_m");
+  const std::vector<double> km1 = set.get_real_array("sections.km1_m");
+  const std::vector<double> km2 = set.get_real_array("sections.km2_m");
+  for (std::size_t i = 0; i < chord.size(); ++i) {
+    chord[i] *= 2.0;
+    polar[i] *= km1[i] * km1[i] + km2[i] * km2[i];
+  }
+  astromic::ParameterSet rebuilt;
+  for (const auto& [name, value] : set.values()) {
+    if (name == "sections.semichord_m" || name == "sections.km2_m") continue;
+    rebuilt.set(name, value);
+  }
+  rebuilt.set("sections.chord_m", chord);
+  rebuilt.set("sections.polar_inertia_kg_m", polar);
+  const BladeDefinition other = parse_blade_definition(rebuilt);
+  for (std::size_t i = 0; i < base.sections.km2.size(); ++i) {
+    EXPECT_NEAR(other.sections.km2[i], base.sections.km2[i], 1e-12);
+    EXPECT_NEAR(other.sections.semichord[i], base.sections.semichord[i], 1e-12);
+  }
+  // A normalised row in an SI blade, an SI row in a normalised one, a
+  // missing SI row: each names its key.
+  auto key_of = [](const astromic::ParameterSet& p) {
+    try {
+      parse_blade_definition(p);
+    } catch (const astromic::ParameterError& e) {
+      return e.key();
+    }
+    return std::string("no error");
+  };
+  astromic::ParameterSet mixed = set;
+  mixed.set("sections.GJ", std::vector<double>(8, 1.0));
+  EXPECT_EQ(key_of(mixed), "sections.GJ");
+  astromic::ParameterSet normalised = read_simple_toml(ASTROMIC_BEAM_BLADE_TOML);
+  normalised.set("sections.GJ_N_m2", std::vector<double>(8, 1.0));
+  EXPECT_EQ(key_of(normalised), "sections.GJ_N_m2");
+  astromic::ParameterSet missing;
+  for (const auto& [name, value] : set.values()) {
+    if (name != "sections.GJ_N_m2") missing.set(name, value);
+  }
+  EXPECT_EQ(key_of(missing), "sections.GJ_N_m2");
+}
+
 TEST(BladeToml, MatchesTablesOneAndTwo) {
   const BladeDefinition parsed = parse_blade_definition(read_simple_toml(ASTROMIC_BEAM_BLADE_TOML));
   const BladeDefinition reference = kaza_kielb_fan_blade();
@@ -186,7 +267,11 @@ TEST(BladeDefinitionParameters, EveryKeyIsDeclaredWithUnitAndDescription) {
   for (const auto& spec : specs) {
     EXPECT_FALSE(spec.description.empty()) << spec.name;
     EXPECT_EQ(spec.name.rfind("blade.", 0), 0u) << spec.name;
-    EXPECT_TRUE(spec.required || spec.default_value.has_value()) << spec.name;
+    // Keys that only one input form needs (normalised or section_units = "SI")
+    // are checked by the parser and say so in their description.
+    const bool one_form = spec.description.find("normalised input") != std::string::npos ||
+                          spec.description.find("section_units") != std::string::npos;
+    EXPECT_TRUE(spec.required || spec.default_value.has_value() || one_form) << spec.name;
   }
 }
 

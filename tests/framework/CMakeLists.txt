@@ -10,7 +10,8 @@ endforeach()
 
 add_executable(test_framework
   test_config.cpp test_loader.cpp test_cli.cpp test_results.cpp test_assembly.cpp
-  test_mistuning_stability.cpp test_results_safety.cpp test_cli_safety.cpp)
+  test_mistuning_stability.cpp test_results_safety.cpp test_cli_safety.cpp
+  test_cli_outputs.cpp)
 target_link_libraries(test_framework PRIVATE astromic_builtins GTest::gtest_main)
 target_compile_definitions(test_framework PRIVATE
   ASTROMIC_CLI="$<TARGET_FILE:astromic>"

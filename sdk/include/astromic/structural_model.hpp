@@ -91,6 +91,21 @@ struct BladeGeometry {
   double tip_radius_m = 0.0;
 };
 
+/// Spanwise deflection of every DOF's basis function (per unit q_j) at the
+/// requested span fractions; rows are stations, columns DOFs. "flap" is the
+/// displacement normal to the chord (the strip plunge direction of
+/// StripStation::plunge_m), "edge" the displacement along the chord (towards
+/// the trailing edge), torsion the pitch (leading edge up). Empty
+/// (no stations) when the plugin does not evaluate its basis.
+struct ModeShapeBasis {
+  std::vector<double> span_fractions;
+  std::vector<double> semichord_m;  ///< per station: lets hosts compare b alpha with h
+  Eigen::MatrixXd flap_m;
+  Eigen::MatrixXd edge_m;
+  Eigen::MatrixXd torsion_rad;
+  bool empty() const { return span_fractions.empty(); }
+};
+
 class ASTROMIC_SDK_API StructuralModel : public Plugin {
  public:
   ~StructuralModel() override;
@@ -101,6 +116,13 @@ class ASTROMIC_SDK_API StructuralModel : public Plugin {
   virtual std::vector<std::string> property_names() const = 0;
   /// Thread-safe. Throws ParameterError for an unknown property name.
   virtual BladeMatrices assemble(const OperatingPoint& op, const BladeModification& mod) const = 0;
+  /// Basis evaluated along the span (SDK 0.5). The default returns an empty
+  /// basis: hosts then skip spanwise mode shapes and say so. Thread-safe.
+  virtual ModeShapeBasis shape_basis(const std::vector<double>& span_fractions) const;
+  /// Human-readable lines describing the model as the plugin sees it (e.g.
+  /// the normalised section properties it derived from the input), printed
+  /// by `astromic check` (SDK 0.5). Default: empty.
+  virtual std::string summary() const;
 };
 
 }  // namespace astromic

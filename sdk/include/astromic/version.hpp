@@ -4,14 +4,15 @@
 // counts additions to the contract (0.2: the parameter unit "path"; 0.3:
 // the aero models' screening instance and AeroModel::resonance_margin, see
 // aero_model.hpp; ABI 2 for the new virtual function; 0.4: CascadeProblem::
-// wanted_phases, ABI 3 for the new member).
+// wanted_phases, ABI 3 for the new member; 0.5: StructuralModel::shape_basis
+// and StructuralModel::summary, ABI 4 for the new virtual functions).
 #pragma once
 
 #define ASTROMIC_SDK_VERSION_MAJOR 0
-#define ASTROMIC_SDK_VERSION_MINOR 4
+#define ASTROMIC_SDK_VERSION_MINOR 5
 #define ASTROMIC_SDK_VERSION_PATCH 0
-#define ASTROMIC_SDK_VERSION_STRING "0.4.0"
-#define ASTROMIC_SDK_ABI_VERSION 3
+#define ASTROMIC_SDK_VERSION_STRING "0.5.0"
+#define ASTROMIC_SDK_ABI_VERSION 4
 
 #if defined(_WIN32)
 #define ASTROMIC_SDK_API __declspec(dllexport)

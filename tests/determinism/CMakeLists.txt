@@ -11,6 +11,11 @@ add_test(NAME results_identical_for_threads_and_instruction_sets_subsonic
           --set operating_point.rotor_speed_rad_s=250 --set aero.transonic_rule=false)
 set_tests_properties(results_identical_for_threads_and_instruction_sets_subsonic
   PROPERTIES TIMEOUT 300)
-# The design point (configs/nasa_fan/tuned_design_point.toml) also runs
-# adamczyk_goldstein, whose results depend on the thread count (its per-thread
-# cache of the phase-free parts); it is added here once that is fixed.
+# The design point: the outer strips through adamczyk_goldstein, the inner
+# ones through smith_subsonic, at the paper's operating point.
+add_test(NAME results_identical_for_threads_and_instruction_sets_design_point
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/same_results.sh $<TARGET_FILE:astromic>
+          ${CMAKE_SOURCE_DIR}/configs/nasa_fan/tuned_design_point.toml
+          ${CMAKE_CURRENT_BINARY_DIR}/design_point)
+set_tests_properties(results_identical_for_threads_and_instruction_sets_design_point
+  PROPERTIES TIMEOUT 300)

@@ -20,7 +20,3 @@ foreach(i RANGE 0 ${last} 2)
     target_compile_definitions(${name} PRIVATE ASTROMIC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endif()
 endforeach()
-# bench_ag times the previous adamczyk_goldstein beside the current one.
-if(TARGET bench_ag AND TARGET astromic_ag_reference)
-  target_link_libraries(bench_ag PRIVATE astromic_ag_reference)
-endif()

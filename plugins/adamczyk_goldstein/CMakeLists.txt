@@ -36,11 +36,3 @@ set_target_properties(adamczyk_goldstein PROPERTIES
   VISIBILITY_INLINES_HIDDEN ON
   LIBRARY_OUTPUT_DIRECTORY ${ASTROMIC_PLUGIN_OUTPUT_DIR})
 
-# The previous version (1.2.0), frozen, for bench_ag's side-by-side timings
-# and case-by-case comparison; built only when the benchmarks ask for it.
-add_library(astromic_ag_reference STATIC EXCLUDE_FROM_ALL reference/supersonic_cascade_v1_2.cpp)
-target_include_directories(astromic_ag_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/reference)
-target_link_libraries(astromic_ag_reference PUBLIC astromic::sdk Eigen3::Eigen
-                                            PRIVATE astromic_dense_lapack)
-target_compile_features(astromic_ag_reference PUBLIC cxx_std_20)
-target_compile_options(astromic_ag_reference PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fcx-limited-range>)

@@ -30,6 +30,9 @@ add_library(astromic_framework STATIC
   analyses/sensitivities.cpp
   analyses/sensitivities_analysis.cpp
   analyses/mistuning_design.cpp
+  analyses/mistuning_design_outputs.cpp
+  analyses/mistuning_design_discrete.cpp
+  analyses/mistuning_design_entry.cpp
   analyses/mistuning_statistics.cpp
   analyses/mistuning_statistics_random.cpp
   analyses/mistuning_statistics_solver.cpp)

@@ -6,9 +6,12 @@
 // Crawley & Hall 1985) minimises the size of the mistuning subject to
 // mu_bar <= -margin. Every optimum is verified by a full frequency-iterated
 // run of every mode of interest. docs/theory/sensitivities.md, section 7.
+#include "analyses/mistuning_design.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -27,149 +30,11 @@ namespace astromic::analyses {
 
 namespace {
 
-// Per-blade modifications given directly, with the symmetry they have.
-class DesignPattern final : public MistuningPattern {
- public:
-  DesignPattern(std::vector<BladeModification> mods, MistuningSymmetry symmetry)
-      : mods_(std::move(mods)), symmetry_(symmetry) {}
-  std::vector<BladeModification> modifications(int) const override { return mods_; }
-  MistuningSymmetry symmetry() const override { return symmetry_; }
-
- private:
-  std::vector<BladeModification> mods_;
-  MistuningSymmetry symmetry_;
-};
-
-// The symmetry of a pattern, to 1e-9: the optimiser's arithmetic leaves
-// rounding-level differences between blades that should be equal, and a
-// pattern declared general costs the full 168-DOF solve per iteration. A
-// pattern within the tolerance is snapped to the exact symmetric one.
-MistuningSymmetry snap_symmetry(std::vector<double>& delta) {
-  constexpr double kTolerance = 1e-9;
-  const std::size_t n = delta.size();
-  double mean = 0.0, odd = 0.0, even = 0.0;
-  for (std::size_t s = 0; s < n; ++s) {
-    mean += delta[s] / n;
-    (s % 2 == 0 ? even : odd) += 2.0 * delta[s] / n;
-  }
-  bool tuned = true, alternate = n % 2 == 0;
-  for (std::size_t s = 0; s < n; ++s) {
-    if (std::abs(delta[s] - mean) > kTolerance) tuned = false;
-    if (std::abs(delta[s] - (s % 2 == 0 ? even : odd)) > kTolerance) alternate = false;
-  }
-  if (tuned) {
-    for (auto& d : delta) d = mean;
-    return MistuningSymmetry::tuned;
-  }
-  if (alternate) {
-    for (std::size_t s = 0; s < n; ++s) delta[s] = s % 2 == 0 ? even : odd;
-    return MistuningSymmetry::alternate;
-  }
-  return MistuningSymmetry::general;
-}
-
-struct Evaluation {
-  double worst_mu = -1e300;  ///< over modes and operating points
-  /// Per constraint slot (operating point, then the top modes by mu_bar).
-  std::vector<double> mu;
-  std::vector<std::vector<double>> gradient;  ///< d mu / d delta_b per slot
-  std::vector<CascadeModesResult> runs;       ///< per operating point
-};
-
-class Evaluator {
- public:
-  Evaluator(model::Study& study, std::vector<OperatingPoint> ops, BladeParameter parameter,
-            CascadeModesSettings settings, std::size_t slots, const Progress& progress)
-      : progress_(progress),
-        study_(study),
-        ops_(std::move(ops)),
-        parameter_(std::move(parameter)),
-        settings_(std::move(settings)),
-        slots_(slots) {
-    blades_ = study.structure->geometry().blade_count;
-    base_ = study.mistuning ? study.mistuning->modifications(blades_)
-                            : std::vector<BladeModification>(blades_);
-  }
-
-  int blades() const { return blades_; }
-  std::size_t constraint_count() const { return slots_ * ops_.size(); }
-  int evaluations() const { return evaluations_; }
-
-  std::vector<BladeModification> modifications(const std::vector<double>& delta) const {
-    std::vector<BladeModification> mods = base_;
-    for (int s = 0; s < blades_; ++s)
-      set_parameter_value(mods[s], parameter_, parameter_value(base_[s], parameter_) + delta[s]);
-    return mods;
-  }
-
-  // A full frequency-iterated run at every operating point; with
-  // `gradients`, the sensitivities of the top `slots` modes of each.
-  Evaluation evaluate(std::vector<double> delta, bool gradients,
-                      const CascadeModesSettings* override_settings = nullptr) {
-    ++evaluations_;
-    const MistuningSymmetry symmetry = snap_symmetry(delta);
-    const auto mods = modifications(delta);
-    study_.mistuning = std::make_shared<DesignPattern>(mods, symmetry);
-    Evaluation e;
-    for (const OperatingPoint& op : ops_) {
-      CascadeModesResult r =
-          cascade_modes(study_, op, override_settings ? *override_settings : settings_);
-      std::vector<std::size_t> order;
-      for (std::size_t i = 0; i < r.modes.size(); ++i)
-        if (r.modes[i].converged) order.push_back(i);
-      if (order.empty()) throw ConvergenceError("mistuning_design: no converged mode of interest");
-      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-        return r.modes[a].summary.mu_bar > r.modes[b].summary.mu_bar;
-      });
-      e.worst_mu = std::max(e.worst_mu, r.modes[order.front()].summary.mu_bar);
-      if (gradients) {
-        const BladeDerivatives derivatives(*study_.structure, op, mods, {parameter_});
-        // Missing slots repeat the least stable mode (a redundant constraint).
-        std::vector<std::size_t> picked(slots_);
-        for (std::size_t k = 0; k < slots_; ++k) picked[k] = order[std::min(k, order.size() - 1)];
-        std::vector<std::vector<double>> grads(slots_);
-        model::parallel_for(slots_, study_.threads, [&](std::size_t k) {
-          const CascadeMode& m = r.modes[picked[k]];
-          const ModeSensitivity s =
-              mode_sensitivity(study_, op, r.cascade, derivatives, r.omega0_rad_s, m.pair,
-                               m.omega_aero_rad_s, settings_.frequency_iteration);
-          grads[k].resize(blades_);
-          for (int b = 0; b < blades_; ++b) grads[k][b] = s.total[0][b].mu;
-        });
-        for (std::size_t k = 0; k < slots_; ++k) {
-          e.mu.push_back(r.modes[picked[k]].summary.mu_bar);
-          e.gradient.push_back(std::move(grads[k]));
-        }
-      }
-      e.runs.push_back(std::move(r));
-    }
-    if (gradients) {
-      double largest = 0.0;
-      for (double d : delta) largest = std::max(largest, std::abs(d));
-      progress_.report("mistuning_design: evaluation " + std::to_string(evaluations_) +
-                       ", max |delta| " + std::to_string(largest) + ", worst mu_bar " +
-                       std::to_string(e.worst_mu));
-    }
-    return e;
-  }
-
- private:
-  const Progress& progress_;
-  model::Study& study_;
-  std::vector<OperatingPoint> ops_;
-  BladeParameter parameter_;
-  CascadeModesSettings settings_;
-  std::size_t slots_;
-  int blades_ = 0;
-  std::vector<BladeModification> base_;
-  int evaluations_ = 0;
-};
-
-std::vector<double> alternate_pattern(int blades, double size) {
-  std::vector<double> d(blades);
-  for (int s = 0; s < blades; ++s) d[s] = s % 2 == 0 ? size : -size;
-  return d;
-}
+using design::alternate_pattern;
+using design::Evaluation;
+using design::Evaluator;
+using design::percent_label;
+using design::size_of;
 
 // Uniform on [-size, size] per blade, from a fixed engine (its output is
 // specified by the standard; the transform is ours).
@@ -194,12 +59,6 @@ struct DesignResult {
   std::string status;
   CascadeModesResult verified;
 };
-
-double size_of(const std::vector<double>& d, bool rms) {
-  double out = 0.0;
-  for (double x : d) out = rms ? out + x * x / d.size() : std::max(out, std::abs(x));
-  return rms ? std::sqrt(out) : out;
-}
 
 #ifdef ASTROMIC_HAVE_NLOPT
 
@@ -401,51 +260,73 @@ void plot_pattern(AnalysisRun& run, const std::string& stem, const std::vector<d
   if (!plot.rendered) run.progress.report(plot.message);
 }
 
-// A manufacturing set of k blade types: the pattern's values grouped into k
-// levels by one-dimensional k-means (Lloyd's iteration from evenly spaced
-// quantiles), each blade getting its level. Deterministic.
-std::vector<double> round_to_types(const std::vector<double>& delta, int types) {
-  std::vector<double> sorted = delta;
-  std::sort(sorted.begin(), sorted.end());
-  const std::size_t n = sorted.size();
-  std::vector<double> level(types);
-  for (int k = 0; k < types; ++k)
-    level[k] = sorted[std::min(n - 1, static_cast<std::size_t>((k + 0.5) * n / types))];
-  std::vector<int> owner(n, 0);
-  for (int it = 0; it < 100; ++it) {
-    for (std::size_t s = 0; s < n; ++s) {
-      int best = 0;
-      for (int k = 1; k < types; ++k)
-        if (std::abs(delta[s] - level[k]) < std::abs(delta[s] - level[best])) best = k;
-      owner[s] = best;
-    }
-    std::vector<double> sum(types, 0.0);
-    std::vector<int> count(types, 0);
-    for (std::size_t s = 0; s < n; ++s) {
-      sum[owner[s]] += delta[s];
-      ++count[owner[s]];
-    }
-    bool moved = false;
-    for (int k = 0; k < types; ++k) {
-      if (count[k] == 0) continue;
-      const double next = sum[k] / count[k];
-      if (next != level[k]) moved = true;
-      level[k] = next;
-    }
-    if (!moved) break;
-  }
-  std::vector<double> out(n);
-  for (std::size_t s = 0; s < n; ++s) out[s] = level[owner[s]];
+// Process CPU time (every thread), for the cost reported in results.json.
+[[maybe_unused]] double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
+[[maybe_unused]] std::string numbers_text(const std::vector<double>& v) {
+  std::string out;
+  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? " " : "") + results::format_number(v[i]);
   return out;
 }
 
-std::string percent_label(double x) {
-  std::ostringstream s;
-  s << std::round(x * 1000.0) / 10.0;
-  return s.str();
+// The discrete design's rows (discrete_design.csv, results.json, the
+// pattern of the best assignment) and its lines of summary.md.
+[[maybe_unused]] std::string discrete_rows(AnalysisRun& run,
+                                           const std::vector<design::TypedCandidate>& typed,
+                                           double dmax, int types, double alternate_mu,
+                                           double continuous_mu, const std::string& tag,
+                                           results::CsvTable& table) {
+  const std::vector<double> screening = design::screening_values(types, dmax);
+  results::Json list = results::Json::array();
+  for (const auto& c : typed) {
+    table.add_row({results::format_number(dmax), std::to_string(types),
+                   design::assignment_text(c.assignment), std::to_string(c.period),
+                   numbers_text(screening), results::format_number(c.screened_mu),
+                   c.optimised ? "true" : "false", numbers_text(c.values),
+                   c.optimised ? results::format_number(c.optimiser_mu) : "",
+                   c.optimised ? results::format_number(c.verified_mu) : "",
+                   results::format_number(alternate_mu), std::to_string(c.evaluations), c.status});
+    if (!c.optimised) continue;
+    results::Json j = results::Json::object();
+    j.set("assignment", design::assignment_text(c.assignment));
+    j.set("period", c.period);
+    j.set("values", results::Json::numbers(c.values));
+    j.set("screened_worst_mu_bar", c.screened_mu);
+    j.set("optimiser_worst_mu_bar", c.optimiser_mu);
+    j.set("verified_worst_mu_bar", c.verified_mu);
+    j.set("evaluations", c.evaluations);
+    j.set("status", c.status);
+    list.push(std::move(j));
+  }
+  const design::TypedCandidate& top = typed.front();
+  const std::vector<double> delta = design::typed_pattern(top.assignment, top.values);
+  results::CsvTable pattern;
+  pattern.columns = {"blade", "type", "delta", "scale"};
+  for (std::size_t b = 0; b < delta.size(); ++b)
+    pattern.add_row({std::to_string(b), std::to_string(top.assignment[b]),
+                     results::format_number(delta[b]), results::format_number(1.0 + delta[b])});
+  run.out.write_text("pattern_" + tag + "_types_" + std::to_string(types) + ".csv",
+                     pattern.to_string());
+  results::Json j = results::Json::object();
+  j.set("blade_types", types);
+  j.set("assignments_screened", static_cast<std::int64_t>(typed.size()));
+  j.set("assignment", design::assignment_text(top.assignment));
+  j.set("values", results::Json::numbers(top.values));
+  j.set("verified_worst_mu_bar", top.verified_mu);
+  j.set("delta", results::Json::numbers(delta));
+  j.set("candidates", std::move(list));
+  run.results.set("typed_" + tag, std::move(j));
+  std::ostringstream md;
+  md << "| " << percent_label(dmax) << " % | " << types << " | " << typed.size() << " | `"
+     << design::assignment_text(top.assignment) << "` | " << numbers_text(top.values) << " | "
+     << results::format_number(top.verified_mu) << " | " << results::format_number(continuous_mu)
+     << " | " << results::format_number(alternate_mu) << " |\n";
+  return md.str();
 }
 
-void run_mistuning_design(AnalysisRun& run) {
+}  // namespace
+
+void design::run_mistuning_design(AnalysisRun& run) {
 #ifndef ASTROMIC_HAVE_NLOPT
   (void)run;
   throw DomainError(
@@ -515,11 +396,32 @@ void run_mistuning_design(AnalysisRun& run) {
                       std::to_string(tuned.worst_mu));
   DesignResult overall_best;
   overall_best.verified_mu = 1e300;
+  if (blade_types > 0 && problem.kind != "max_margin")
+    throw ParameterError("blade_types", "blade_types is a constraint of problem A (max_margin)");
+  std::vector<design::DesignedPattern> patterns;
+  std::vector<double> design_seconds, design_cpu;
+  std::ostringstream typed_summary;
+  results::CsvTable typed_table;
+  typed_table.columns = {"delta_max",
+                         "types",
+                         "assignment",
+                         "period",
+                         "screening_values",
+                         "screened_worst_mu_bar",
+                         "optimised",
+                         "values",
+                         "optimiser_worst_mu_bar",
+                         "verified_worst_mu_bar",
+                         "alternate_worst_mu_bar",
+                         "evaluations",
+                         "status"};
   for (double dmax : delta_max) {
+    const auto design_started = std::chrono::steady_clock::now();
+    const double design_cpu_started = cpu_seconds();
     problem.delta_max = dmax;
     const auto alternate = alternate_pattern(blades, dmax);
     const Evaluation alt = evaluator.evaluate(alternate, false, &verify);
-    std::vector<std::pair<std::string, std::vector<double>>> starts;
+    std::vector<std::pair<std::string, std::vector<double> > > starts;
     if (problem.kind == "max_margin") {
       // (-alternate is alternate shifted by one blade: the same design.)
       starts.emplace_back("alternate", alternate);
@@ -578,29 +480,65 @@ void run_mistuning_design(AnalysisRun& run) {
       best.optimiser_mu = alt.worst_mu;
       best.verified = alt.runs.front();
     }
-    const std::string tag = "dmax_" + percent_label(dmax);
+    design_seconds.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - design_started).count());
+    design_cpu.push_back(cpu_seconds() - design_cpu_started);
+    design::DesignedPattern typed_pattern;
     if (blade_types > 0) {
-      // The continuous optimum rounded to k blade types, verified.
-      const std::vector<double> typed = round_to_types(best.delta, blade_types);
-      const Evaluation v = evaluator.evaluate(typed, false, &verify);
-      results::CsvTable pattern;
-      pattern.columns = {"blade", "delta", "scale"};
-      for (int b = 0; b < blades; ++b)
-        pattern.add_row({std::to_string(b), results::format_number(typed[b]),
-                         results::format_number(1.0 + typed[b])});
-      run.out.write_text("pattern_" + tag + "_types_" + std::to_string(blade_types) + ".csv",
-                         pattern.to_string());
-      table.add_row({results::format_number(dmax),
-                     best.start + " rounded to " + std::to_string(blade_types) + " types", "",
-                     results::format_number(v.worst_mu), results::format_number(alt.worst_mu),
-                     results::format_number(size_of(typed, false)),
-                     results::format_number(size_of(typed, true)), "0", "rounded", ""});
-      results::Json j = results::Json::object();
-      j.set("blade_types", blade_types);
-      j.set("verified_worst_mu_bar", v.worst_mu);
-      j.set("delta", results::Json::numbers(typed));
-      run.results.set("typed_" + tag, std::move(j));
+      const auto typed_started = std::chrono::steady_clock::now();
+      design::DiscreteSettings ds;
+      ds.types = blade_types;
+      ds.period_max = static_cast<int>(p.get_int("type_period_max"));
+      ds.candidates = static_cast<int>(p.get_int("type_candidates"));
+      ds.delta_max = dmax;
+      ds.max_evaluations = problem.max_evaluations;
+      ds.algorithm = problem.algorithm;
+      // Screening needs only the least stable mode: least_stable_only finds it
+      // without iterating every mode (a general pattern costs the full solve).
+      CascadeModesSettings screen = settings;
+      if (screen.least_stable_only == 0) screen.least_stable_only = 4;
+      const auto typed = design::discrete_design(evaluator, ds, screen, verify, run.progress);
+      typed_summary << discrete_rows(run, typed, dmax, blade_types, alt.worst_mu, best.verified_mu,
+                                     "dmax_" + percent_label(dmax), typed_table);
+      const design::TypedCandidate& top = typed.front();
+      typed_pattern = {dmax, std::to_string(blade_types) + "_types",
+                       design::typed_pattern(top.assignment, top.values), top.verified_mu};
+      // The k-type design is a feasible point of the continuous problem
+      // (without zero_mean): the continuous optimum is never reported worse.
+      if (!problem.zero_mean && top.verified_mu < best.verified_mu) {
+        best.start = std::to_string(blade_types) + "-type design " +
+                     design::assignment_text(top.assignment) + " (better than every start)";
+        best.delta = typed_pattern.delta;
+        best.verified_mu = top.verified_mu;
+        best.optimiser_mu = top.optimiser_mu;
+        if (dmax == delta_max.back())
+          best.verified = evaluator.evaluate(best.delta, false, &verify).runs.front();
+      }
+      table.add_row(
+          {results::format_number(dmax),
+           std::to_string(blade_types) + " types: assignment " +
+               design::assignment_text(top.assignment),
+           results::format_number(top.optimiser_mu), results::format_number(top.verified_mu),
+           results::format_number(alt.worst_mu),
+           results::format_number(
+               size_of(design::typed_pattern(top.assignment, top.values), false)),
+           results::format_number(size_of(design::typed_pattern(top.assignment, top.values), true)),
+           std::to_string(top.evaluations), "discrete",
+           results::format_number(
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - typed_started)
+                   .count())});
     }
+    const std::string tag = "dmax_" + percent_label(dmax);
+    patterns.push_back({dmax, "optimum", best.delta, best.verified_mu});
+    // Alternate of the optimum's size (problem B's optimum is smaller than the bound).
+    const double optimum_size = size_of(best.delta, false);
+    if (std::abs(optimum_size - dmax) <= 1e-12 * dmax)
+      patterns.push_back({dmax, "alternate", alternate, alt.worst_mu});
+    else
+      patterns.push_back(
+          {dmax, "alternate", alternate_pattern(blades, optimum_size),
+           evaluator.evaluate(alternate_pattern(blades, optimum_size), false, &verify).worst_mu});
+    if (blade_types > 0) patterns.push_back(typed_pattern);
     results::CsvTable pattern;
     pattern.columns = {"blade", "delta", "scale"};
     for (int b = 0; b < blades; ++b)
@@ -629,6 +567,16 @@ void run_mistuning_design(AnalysisRun& run) {
     if (dmax == delta_max.back()) overall_best = best;
   }
   run.out.write_text("design_runs.csv", table.to_string());
+  results::Json cost = results::Json::object();
+  cost.set("note",
+           "per delta_max: the continuous optimisation (every start and its "
+           "verification, and the alternate pattern's run), without the discrete design, "
+           "the boundary shift and the robustness");
+  cost.set("wall_seconds", results::Json::numbers(design_seconds));
+  cost.set("cpu_seconds", results::Json::numbers(design_cpu));
+  cost.set("evaluations", evaluator.evaluations());
+  run.results.set("cost", std::move(cost));
+  if (blade_types > 0) run.out.write_text("discrete_design.csv", typed_table.to_string());
   run.results.set("problem", problem.kind);
   run.results.set("parameter", parameter.label());
   run.results.set("unmistuned_worst_mu_bar", tuned.worst_mu);
@@ -667,121 +615,90 @@ void run_mistuning_design(AnalysisRun& run) {
      << "delta_{max} " << percent_label(delta_max.back()) << " %'\n";
   plot = plots::render(run.out.path(""), "root_locus_before_after", lb.str());
   if (!plot.rendered) run.progress.report(plot.message);
+
+  // summary.md: the designs, then what each report adds.
+  std::ostringstream md;
+  md << "# " << study.name << ": mistuning_design (" << problem.kind << ", " << parameter.label()
+     << ")\n\nDesign point " << ops.front().rotor_speed_rad_s << " rad/s, axial Mach "
+     << ops.front().axial_mach << "; unmistuned worst mu_bar "
+     << results::format_number(tuned.worst_mu)
+     << ". Every mu_bar is a verified full frequency-iterated run of every mode of interest.\n\n"
+     << "| delta_max | pattern | worst mu_bar | size max | cost (s wall, s CPU) |\n"
+     << "|---|---|---|---|---|\n";
+  for (const auto& pat : patterns) {
+    const std::size_t k = static_cast<std::size_t>(
+        std::find(delta_max.begin(), delta_max.end(), pat.delta_max) - delta_max.begin());
+    md << "| " << percent_label(pat.delta_max) << " % | " << pat.name << " | "
+       << results::format_number(pat.verified_mu) << " | "
+       << results::format_number(size_of(pat.delta, false)) << " | "
+       << (pat.name == "optimum" && k < design_seconds.size()
+               ? results::format_number(std::round(design_seconds[k] * 10) / 10) + ", " +
+                     results::format_number(std::round(design_cpu[k] * 10) / 10)
+               : "")
+       << " |\n";
+  }
+  md << "\n";
+  if (blade_types > 0)
+    md << "## Discrete design: " << blade_types << " blade types\n\n"
+       << "Assignments periodic with a period dividing " << blades << " up to "
+       << p.get_int("type_period_max")
+       << ", one per class under rotation, screened at evenly spaced values; the "
+       << p.get_int("type_candidates")
+       << " best (distinct under relabelling) with their values optimised by NLopt "
+          "(discrete_design.csv).\n\n"
+       << "| delta_max | k | assignments | best assignment | values | worst mu_bar | continuous "
+          "optimum | alternate |\n|---|---|---|---|---|---|---|---|\n"
+       << typed_summary.str() << "\n";
+  const std::vector<double> range = p.get_real_array("boundary_speed_range_rad_s");
+  if (!range.empty()) {
+    if (range.size() != 2 || !(range[1] > range[0]))
+      throw ParameterError("boundary_speed_range_rad_s", "give [min, max] with max > min");
+    LineSpec spec;
+    spec.over_speed = true;
+    spec.fixed = ops.front().axial_mach;
+    spec.lo = range[0];
+    spec.hi = range[1];
+    spec.scan_points = static_cast<int>(p.get_int("boundary_scan_points"));
+    spec.tolerance = p.get_real("boundary_tolerance");
+    spec.sustained_width = p.get_real("boundary_sustained_width") * (range[1] - range[0]);
+    CascadeModesSettings line_settings = settings;
+    line_settings.least_stable_only = static_cast<int>(p.get_int("boundary_least_stable_only"));
+    const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = cpu_seconds();
+    md << design::report_boundary_shift(run, evaluator, patterns, spec, line_settings);
+    results::Json c = results::Json::object();
+    c.set("wall_seconds",
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    c.set("cpu_seconds", cpu_seconds() - c0);
+    run.results.set("boundary_shift_cost", std::move(c));
+  }
+  const std::vector<double> spreads = p.get_real_array("robustness_spreads");
+  if (!spreads.empty()) {
+    design::ScatterSettings scatter;
+    scatter.property = p.get_string("robustness_property");
+    if (scatter.property.empty())
+      scatter.property = parameter.kind == BladeParameter::Kind::property ? parameter.name : "GJ";
+    const auto names = study.structure->property_names();
+    if (std::find(names.begin(), names.end(), scatter.property) == names.end())
+      throw ParameterError("robustness_property", "property '" + scatter.property +
+                                                      "' is not one of the structural model's");
+    for (double w : spreads)
+      if (!(w >= 0.0 && w <= 0.2))
+        throw ParameterError("robustness_spreads", "every spread must be in [0, 0.2]");
+    scatter.samples = static_cast<std::size_t>(p.get_int("robustness_samples"));
+    scatter.seed = static_cast<std::uint64_t>(p.get_int("robustness_seed"));
+    scatter.modes = settings;
+    const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = cpu_seconds();
+    md << design::report_robustness(run, evaluator, patterns, spreads, scatter);
+    results::Json c = results::Json::object();
+    c.set("wall_seconds",
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    c.set("cpu_seconds", cpu_seconds() - c0);
+    run.results.set("robustness_cost", std::move(c));
+  }
+  run.out.write_text("summary.md", md.str());
 #endif
-}
-
-}  // namespace
-
-AnalysisEntry mistuning_design_analysis() {
-  AnalysisEntry entry;
-  entry.definition.name = "mistuning_design";
-  entry.definition.description =
-      "intentional mistuning by gradient-based nonlinear programming (NLopt) with the "
-      "eigenvalue sensitivities: max_margin (A) or min_mistuning (B, Crawley & Hall)";
-  entry.definition.parameters = mode_settings_parameters();
-  auto add = [&](ParameterSpec spec) { entry.definition.parameters.push_back(std::move(spec)); };
-  add({"problem",
-       ParameterType::string,
-       "",
-       ParameterValue{std::string("max_margin")},
-       {},
-       {},
-       {"max_margin", "min_mistuning"},
-       "max_margin: maximise min(-mu_bar) subject to |delta_b| <= delta_max; min_mistuning: "
-       "minimise the size of delta subject to mu_bar <= -margin"});
-  add({"parameter",
-       ParameterType::string,
-       "",
-       ParameterValue{std::string("GJ")},
-       {},
-       {},
-       {},
-       "the per-blade quantity: a structural property (scale) or frequency:FAMILY"});
-  add({"delta_max",
-       ParameterType::real_array,
-       "1",
-       ParameterValue{std::vector<double>{0.05}},
-       0.0,
-       0.5,
-       {},
-       "bound on |delta_b| (relative change of the property); one design per value"});
-  add({"zero_mean",
-       ParameterType::boolean,
-       "",
-       ParameterValue{false},
-       {},
-       {},
-       {},
-       "constrain the mean of delta to zero"});
-  add({"margin",
-       ParameterType::real,
-       "1",
-       ParameterValue{0.0},
-       -1.0,
-       1.0,
-       {},
-       "min_mistuning: required -mu_bar of every mode of interest"});
-  add({"size",
-       ParameterType::string,
-       "",
-       ParameterValue{std::string("max")},
-       {},
-       {},
-       {"max", "rms"},
-       "min_mistuning: the size minimised, max |delta_b| or rms"});
-  add({"algorithm",
-       ParameterType::string,
-       "",
-       ParameterValue{std::string("LD_SLSQP")},
-       {},
-       {},
-       {"LD_SLSQP", "LD_MMA"},
-       "NLopt algorithm (gradient-based)"});
-  add({"max_evaluations",
-       ParameterType::integer,
-       "1",
-       ParameterValue{std::int64_t{30}},
-       1.0,
-       10000.0,
-       {},
-       "full frequency-iterated evaluations per start"});
-  add({"random_starts",
-       ParameterType::integer,
-       "1",
-       ParameterValue{std::int64_t{1}},
-       0.0,
-       100.0,
-       {},
-       "random start patterns besides the alternate one(s)"});
-  add({"blade_types",
-       ParameterType::integer,
-       "1",
-       ParameterValue{std::int64_t{0}},
-       0.0,
-       100.0,
-       {},
-       "k > 0: also the optimum rounded to k blade types (1-D k-means of its values), verified "
-       "by a full run; 0: continuous"});
-  add({"modes_per_point",
-       ParameterType::integer,
-       "1",
-       ParameterValue{std::int64_t{4}},
-       1.0,
-       100.0,
-       {},
-       "least stable modes per operating point that enter as constraints"});
-  add({"extra_operating_points",
-       ParameterType::real_array,
-       "",
-       ParameterValue{std::vector<double>{}},
-       {},
-       {},
-       {},
-       "further operating points [rotor_speed_rad_s, axial_mach, ...] (pairs)"});
-  entry.definition.needs_operating_point = true;
-  entry.definition.needs_aero = true;
-  entry.run = run_mistuning_design;
-  return entry;
 }
 
 }  // namespace astromic::analyses

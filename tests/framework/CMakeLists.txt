@@ -50,6 +50,15 @@ target_compile_definitions(test_sensitivities PRIVATE
   ASTROMIC_TEST_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/configs")
 add_dependencies(test_sensitivities astromic astromic_plugins)
 gtest_discover_tests(test_sensitivities DISCOVERY_TIMEOUT 60)
+# Mistuning design: k-type assignments, boundary shift, robustness.
+add_executable(test_mistuning_design test_mistuning_design.cpp)
+target_link_libraries(test_mistuning_design PRIVATE astromic_builtins GTest::gtest_main)
+target_compile_definitions(test_mistuning_design PRIVATE
+  ASTROMIC_CLI="$<TARGET_FILE:astromic>"
+  ASTROMIC_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  ASTROMIC_TEST_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/configs")
+add_dependencies(test_mistuning_design astromic astromic_plugins)
+gtest_discover_tests(test_mistuning_design DISCOVERY_TIMEOUT 60)
 # Mistuning statistics (random stream, aero table, fast sample solve, CLI).
 add_executable(test_mistuning_statistics test_mistuning_statistics.cpp)
 target_link_libraries(test_mistuning_statistics PRIVATE astromic_builtins GTest::gtest_main)

@@ -267,7 +267,7 @@ TEST(MistuningDesign, MaxMarginIsVerifiedAndNeverWorseThanAlternate) {
     std::stringstream cells(line);
     for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
     ASSERT_GE(f.size(), 9u);
-    if (f[8] == "rounded") {  // the optimum on 2 blade types, verified
+    if (f[8] == "discrete") {  // the best design with 2 blade types, verified
       EXPECT_LT(std::stod(f[3]), std::stod(f[4]) + 1e-12);
       continue;
     }

@@ -90,7 +90,7 @@ AnalysisEntry mistuning_design_analysis() {
        "1",
        ParameterValue{std::int64_t{0}},
        0.0,
-       100.0,
+       9.0,
        {},
        "k > 0 (problem A): also the best design with k blade types (each blade one of k values): "
        "assignments enumerated and screened, the values of the best optimised, verified by a "

@@ -316,11 +316,14 @@ void plot_pattern(AnalysisRun& run, const std::string& stem, const std::vector<d
   j.set("delta", results::Json::numbers(delta));
   j.set("candidates", std::move(list));
   run.results.set("typed_" + tag, std::move(j));
+  std::string short_values;
+  for (double v : top.values)
+    short_values += (short_values.empty() ? "" : " ") + design::short_text(v);
   std::ostringstream md;
   md << "| " << percent_label(dmax) << " % | " << types << " | " << typed.size() << " | `"
-     << design::assignment_text(top.assignment) << "` | " << numbers_text(top.values) << " | "
-     << results::format_number(top.verified_mu) << " | " << results::format_number(continuous_mu)
-     << " | " << results::format_number(alternate_mu) << " |\n";
+     << design::assignment_text(top.assignment) << "` | " << short_values << " | "
+     << design::short_text(top.verified_mu) << " | " << design::short_text(continuous_mu) << " | "
+     << design::short_text(alternate_mu) << " |\n";
   return md.str();
 }
 
@@ -620,17 +623,16 @@ void design::run_mistuning_design(AnalysisRun& run) {
   std::ostringstream md;
   md << "# " << study.name << ": mistuning_design (" << problem.kind << ", " << parameter.label()
      << ")\n\nDesign point " << ops.front().rotor_speed_rad_s << " rad/s, axial Mach "
-     << ops.front().axial_mach << "; unmistuned worst mu_bar "
-     << results::format_number(tuned.worst_mu)
+     << ops.front().axial_mach << "; unmistuned worst mu_bar " << design::short_text(tuned.worst_mu)
      << ". Every mu_bar is a verified full frequency-iterated run of every mode of interest.\n\n"
-     << "| delta_max | pattern | worst mu_bar | size max | cost (s wall, s CPU) |\n"
+     << "| delta_max | pattern | worst mu_bar | size max | optimisation cost (s wall, s CPU) |\n"
      << "|---|---|---|---|---|\n";
   for (const auto& pat : patterns) {
     const std::size_t k = static_cast<std::size_t>(
         std::find(delta_max.begin(), delta_max.end(), pat.delta_max) - delta_max.begin());
     md << "| " << percent_label(pat.delta_max) << " % | " << pat.name << " | "
-       << results::format_number(pat.verified_mu) << " | "
-       << results::format_number(size_of(pat.delta, false)) << " | "
+       << design::short_text(pat.verified_mu) << " | "
+       << design::short_text(size_of(pat.delta, false)) << " | "
        << (pat.name == "optimum" && k < design_seconds.size()
                ? results::format_number(std::round(design_seconds[k] * 10) / 10) + ", " +
                      results::format_number(std::round(design_cpu[k] * 10) / 10)

@@ -44,6 +44,8 @@ std::vector<double> alternate_pattern(int blades, double size);
 double size_of(const std::vector<double>& delta, bool rms);
 /// 0.05 -> "5".
 std::string percent_label(double fraction);
+/// 4 significant digits, for summary.md (the CSV files keep every digit).
+std::string short_text(double x);
 
 struct Evaluation {
   double worst_mu = -1e300;  ///< over modes and operating points

@@ -60,6 +60,14 @@ std::string percent_label(double x) {
   return s.str();
 }
 
+std::string short_text(double x) {
+  if (std::isnan(x)) return "";
+  std::ostringstream s;
+  s.precision(4);
+  s << x;
+  return s.str();
+}
+
 Evaluator::Evaluator(model::Study& study, std::vector<OperatingPoint> ops, BladeParameter parameter,
                      CascadeModesSettings settings, std::size_t slots, const Progress& progress)
     : progress_(progress),
@@ -324,7 +332,8 @@ std::string report_boundary_shift(AnalysisRun& run, Evaluator& evaluator,
   };
   row(0.0, "unmistuned", 0.0, tuned);
   if (tuned.found)
-    md << tuned.speed_rad_s << " rad/s (" << tuned.speed_rad_s * kRpmPerRadS << " rpm).\n\n";
+    md << short_text(tuned.speed_rad_s) << " rad/s (" << short_text(tuned.speed_rad_s * kRpmPerRadS)
+       << " rpm).\n\n";
   else
     md << tuned.reason << ".\n\n";
   md << "| delta_max | pattern | boundary (rad/s) | shift (rad/s) | crossing |\n"
@@ -334,9 +343,10 @@ std::string report_boundary_shift(AnalysisRun& run, Evaluator& evaluator,
     const auto& b = found[i];
     row(p.delta_max, p.name, size_of(p.delta, false), b);
     md << "| " << percent_label(p.delta_max) << " % | " << p.name << " | "
-       << (b.found ? n2s(b.speed_rad_s) : "> " + n2s(spec.hi)) << " | "
-       << (b.found && tuned.found ? n2s(b.speed_rad_s - tuned.speed_rad_s)
-                                  : (tuned.found ? "> " + n2s(spec.hi - tuned.speed_rad_s) : ""))
+       << (b.found ? short_text(b.speed_rad_s) : "> " + short_text(spec.hi)) << " | "
+       << (b.found && tuned.found
+               ? short_text(b.speed_rad_s - tuned.speed_rad_s)
+               : (tuned.found ? "> " + short_text(spec.hi - tuned.speed_rad_s) : ""))
        << " | " << (b.found ? b.kind : b.reason) << (b.converged ? "" : " (unconverged samples)")
        << " |\n";
   }
@@ -453,8 +463,9 @@ std::string report_robustness(AnalysisRun& run, Evaluator& evaluator,
       dat << n2s(100.0 * spreads[k]) << " " << n2s(r.p_flutter) << " " << n2s(r.wilson_low) << " "
           << n2s(r.wilson_high) << "\n";
       md << "| " << percent_label(p.delta_max) << " % | " << p.name << " | "
-         << percent_label(spreads[k]) << " % | " << n2s(r.p_flutter) << " | [" << n2s(r.wilson_low)
-         << ", " << n2s(r.wilson_high) << "] | " << n2s(r.mu_p50) << " |\n";
+         << percent_label(spreads[k]) << " % | " << short_text(r.p_flutter) << " | ["
+         << short_text(r.wilson_low < 1e-12 ? 0.0 : r.wilson_low) << ", "
+         << short_text(r.wilson_high) << "] | " << short_text(r.mu_p50) << " |\n";
     }
     dat << "\n\n";
   }
@@ -468,16 +479,18 @@ std::string report_robustness(AnalysisRun& run, Evaluator& evaluator,
        << plots::quoted("P(flutter) under random " + base.property + " scatter, " +
                         std::to_string(base.samples) + " samples: " + study.name)
        << "\nset xlabel 'random spread (standard deviation, % of nominal)'\n"
-       << "set ylabel 'P(flutter) (band: 95 % Wilson interval)'\nset yrange [-0.02:1.02]\n"
-       << "set grid\nset key outside right top\nset style fill transparent solid 0.15 noborder\n"
-       << "set offsets graph 0.03, graph 0.03, 0, 0\nplot ";
+       << "set ylabel 'P(flutter) (bars: 95 % Wilson interval)'\nset yrange [-0.02:1.02]\n"
+       << "set grid\nset key outside right top\nset offsets graph 0.05, graph 0.05, 0, 0\nplot ";
+  // Each pattern's points shifted a little along the spread axis, so that
+  // equal P(flutter) values and their intervals stay apart.
+  const double span = 100.0 * std::max(1e-2, *std::max_element(spreads.begin(), spreads.end()));
   for (std::size_t c = 0; c < patterns.size(); ++c) {
     const double offset =
-        (static_cast<double>(c) - 0.5 * static_cast<double>(patterns.size() - 1)) * 0.04;
+        (static_cast<double>(c) - 0.5 * static_cast<double>(patterns.size() - 1)) * 0.025 * span;
     body << (c ? ", \\\n  " : "") << "'p_flutter_design.dat' index " << c << " using ($1 + "
-         << offset << "):3:4 with filledcurves lc rgb '" << colours[c % 6] << "' notitle, '' index "
-         << c << " using ($1 + " << offset << "):2:3:4 with yerrorlines lw 2 pt "
-         << (patterns[c].name == "optimum" ? 7 : 5) << " lc rgb '" << colours[c % 6] << "' title "
+         << offset << "):2:3:4 with yerrorlines lw 2 pt "
+         << (patterns[c].name == "optimum" ? 7 : (patterns[c].name == "alternate" ? 5 : 9))
+         << " ps 1.3 lc rgb '" << colours[c % 6] << "' title "
          << plots::quoted(pattern_label(patterns[c]));
   }
   body << "\n";

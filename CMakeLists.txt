@@ -84,6 +84,9 @@ target_include_directories(astromic_dense_lapack INTERFACE ${ASTROMIC_LAPACKE_IN
 target_link_libraries(astromic_dense_lapack INTERFACE ${ASTROMIC_LAPACKE_LIBRARY}
                                                       ${ASTROMIC_OPENBLAS_LIBRARY})
 
+# Numerics shared by the cascade theories (internal static library).
+add_subdirectory(plugins/numerics)
+
 # Every plugin folder builds a static adapter library (built-in use) and a
 # MODULE library loaded at run time with Boost.DLL.
 set(ASTROMIC_PLUGIN_DIRS

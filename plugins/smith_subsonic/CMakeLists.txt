@@ -3,11 +3,18 @@
 #   astromic_smith_core              static library, the theory (smith_cascade.hpp)
 #   astromic_smith_subsonic_static   static library, the AeroModel adapter (built-in use)
 #   smith_subsonic                   loadable plugin module, smith_subsonic.so
-add_library(astromic_smith_core STATIC smith_cascade.cpp)
+# Files by responsibility: see smith_internal.hpp.
+add_library(astromic_smith_core STATIC
+  smith_case.cpp
+  smith_family_lanes.cpp
+  smith_mode_sum_lanes.cpp
+  smith_interpolant.cpp
+  smith_collocation.cpp
+  smith_cascade.cpp)
 target_include_directories(astromic_smith_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# No linear-algebra library: the small collocation systems are solved in
-# smith_cascade.cpp (LAPACK's call overhead dominated at n <= 32).
-target_link_libraries(astromic_smith_core PUBLIC astromic::sdk)
+# No linear-algebra library: the small collocation systems are solved by the
+# padded-row LU of plugins/numerics (LAPACK's call overhead dominated at n <= 32).
+target_link_libraries(astromic_smith_core PUBLIC astromic::sdk PRIVATE astromic_numerics)
 set_target_properties(astromic_smith_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Complex products and quotients of finite numbers without the C99 Annex G
 # inf/nan recovery (a library call per operation otherwise); the theory never

@@ -33,6 +33,17 @@ inline constexpr double kMinReducedFrequency = 1e-4;
 /// chord: closer images need more than 128 collocation points.
 inline constexpr double kMinImageDistance = 0.075;
 
+/// Largest chordwise wavenumber k M / (1 - M), per semichord, of the
+/// upstream-running acoustic wave (the fastest oscillation of the kernel
+/// and of the pressure). Beyond it the kernel's singular-part subtraction
+/// loses the digits the collocation needs (near-sonic, high k): cases
+/// above about 24 fail to reach 1e-6 within 128 points, none below.
+inline constexpr double kMaxUpstreamWavenumber = 20.0;
+/// k M / (1 - M) (0 at M = 0).
+inline double upstream_wavenumber(double mach, double reduced_frequency) {
+  return reduced_frequency * mach / (1.0 - mach);
+}
+
 class SmithCascade {
  public:
   explicit SmithCascade(SmithOptions options = {});

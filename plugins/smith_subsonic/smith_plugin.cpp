@@ -51,10 +51,13 @@ PluginDescriptor make_descriptor() {
   return PluginDescriptor{
       "smith_subsonic",
       PluginKind::aero_model,
-      "1.2.0",
+      "1.3.0",
       "Linearised subsonic flat-plate cascade in plunge and pitch (Smith 1972, ARC R&M 3709); "
       "domain: 0 <= M < 1, k >= 1e-4, |stagger| < 90 deg, and the neighbour's Prandtl-Glauert "
-      "image at least 0.075 semichords from the chord: sqrt(1 - M^2) 2 (s/c) cos(stagger) >= 0.075",
+      "image at least 0.075 semichords from the chord: sqrt(1 - M^2) 2 (s/c) cos(stagger) >= "
+      "0.075, "
+      "and the upstream acoustic wavenumber k M / (1 - M) <= 20 per semichord (near M = 1 at "
+      "high k: e.g. k <= 1.05 at M 0.95, k <= 2.22 at M 0.9)",
       {make_spec("tolerance", ParameterType::real, "1", 1e-6, 1e-12, 1e-2,
                  "target relative accuracy of the four coefficients"),
        make_spec("resonance_margin", ParameterType::real, "rad", 1e-3, 0.0, 1.0,

@@ -214,22 +214,21 @@ TEST(SmithDomain, ChecksNameTheParameter) {
                astromic::ConvergenceError);
 }
 
-// High reduced frequency near M = 1 (M 0.95, k 1.86: k/beta^2 = 19): the
-// upstream acoustic wave has about 37 radians per semichord, and the
-// reference terms of the closed-form tail reach 1e8 at the trailing edge.
-// Every phase must converge at the default options (it threw
-// ConvergenceError at 64 points before the plain mode sum took over where
-// the reference terms are large). Independent checks: the fixed levels of
-// 96 and 128 points at a tighter kernel accuracy agree to the tolerance
-// (convergence in the collocation count), the result is within its error
-// estimate of the 128-point level, and mirror symmetry holds.
+// High reduced frequency near M = 1, at the domain's limit k M / (1 - M) = 20
+// (M 0.95, k 1.0: k/beta^2 = 10): the upstream acoustic wave has 19 radians
+// per semichord, and the reference terms of the closed-form tail are large
+// at the trailing edge. Every phase must converge at the default options.
+// Independent checks: the fixed levels of 96 and 128 points at a tighter
+// kernel accuracy agree to the tolerance (convergence in the collocation
+// count), the result is within its error estimate of the 128-point level,
+// and mirror symmetry holds.
 TEST(SmithConvergence, HighFrequencyNearSonicCascadeConverges) {
   const SmithCascade cascade;
   SmithOptions fine_options;
   fine_options.tolerance = 1e-8;
   const SmithCascade fine(fine_options);
   for (double sigma : {-2.5, 0.0, 1.1, 2.9}) {
-    const AeroCase c = make_case(0.95, 1.86, 1.53, 22.9, sigma);
+    const AeroCase c = make_case(0.95, 1.0, 1.53, 22.9, sigma);
     AeroCoefficients a;
     ASSERT_NO_THROW(a = cascade.evaluate(c)) << "sigma=" << sigma;
     const double scale = smith_test::max_abs(smith_test::from(a));
@@ -242,7 +241,7 @@ TEST(SmithConvergence, HighFrequencyNearSonicCascadeConverges) {
     EXPECT_LT(smith_test::max_diff(smith_test::from(a), smith_test::from(level128)),
               a.error_estimate)
         << "sigma=" << sigma;
-    const auto mirror = cascade.evaluate(make_case(0.95, 1.86, 1.53, -22.9, -sigma));
+    const auto mirror = cascade.evaluate(make_case(0.95, 1.0, 1.53, -22.9, -sigma));
     EXPECT_LT(smith_test::max_diff(smith_test::from(a), smith_test::from(mirror)),
               a.error_estimate + mirror.error_estimate)
         << "sigma=" << sigma;

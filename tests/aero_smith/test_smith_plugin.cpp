@@ -28,7 +28,7 @@ TEST(SmithPlugin, Descriptor) {
   const auto& entry = astromic::smith::smith_subsonic_entry();
   EXPECT_EQ(entry.descriptor.name, "smith_subsonic");
   EXPECT_EQ(entry.descriptor.kind, PluginKind::aero_model);
-  EXPECT_EQ(entry.descriptor.version, "1.2.0");
+  EXPECT_EQ(entry.descriptor.version, "1.3.0");
   ASSERT_NE(entry.create, nullptr);
   bool has_tolerance = false;
   for (const auto& spec : entry.descriptor.parameters) {

@@ -1,0 +1,28 @@
+// LU with partial pivoting of a small dense complex system stored as an
+// augmented matrix [A | B] in padded rows, real and imaginary parts apart.
+// At the sizes of the cascade collocation systems (n ~ 10-250) this is
+// several times faster than LAPACK's zgesv, whose call overhead dominates,
+// and it brings no BLAS threads into the process.
+#pragma once
+
+#include <cstddef>
+
+namespace astromic::numerics {
+
+/// Doubles per row of an n x (n + rhs) augmented matrix padded to whole
+/// vectors of kMaxLanes (every instruction set sees the same layout).
+std::size_t padded_row_length(int n, int rhs);
+
+/// The longest row solve_padded accepts (n + rhs up to 256).
+inline constexpr int kMaxPaddedRow = 256;
+
+/// Solves A X = B for [A | B] (n rows of row_length doubles in `re` and `im`,
+/// row_length = padded_row_length(n, rhs), the padding zero; `re` and `im`
+/// 64-byte aligned). X replaces B; A is left unspecified (its LU factors,
+/// rows pivoted). Returns false if A is singular, a pivot is not finite or
+/// row_length exceeds kMaxPaddedRow. The back substitution reduces its dot
+/// products as eight partial sums in a fixed tree, so that all instruction
+/// sets give the same bits.
+bool solve_padded(double* re, double* im, int n, int rhs, int row_length);
+
+}  // namespace astromic::numerics

@@ -41,7 +41,11 @@ inline Complex unit_phase(double x) {
   constexpr double kTwoOverPi = 6.36619772367581382433e-01;
   constexpr double kPio2Hi = 1.57079632673412561417e+00;
   constexpr double kPio2Lo = 6.07710050650619224932e-11;
-  const double q = std::nearbyint(x * kTwoOverPi);
+  // Round to nearest (even) by the 1.5 * 2^52 shift: the same value as
+  // nearbyint for |x| < 2^51, without the library call that baseline x86-64
+  // makes of nearbyint.
+  constexpr double kShift = 6755399441055744.0;
+  const double q = (x * kTwoOverPi + kShift) - kShift;
   const double r = (x - q * kPio2Hi) - q * kPio2Lo;
   const double r2 = r * r;
   const double sin_r = r + r * r2 *
@@ -59,16 +63,13 @@ inline Complex unit_phase(double x) {
                                         r2 * (-2.75573143513906633035e-07 +
                                               r2 * (2.08757232129817482790e-09 +
                                                     r2 * -1.13596475577881948265e-11)))));
-  switch (static_cast<long long>(q) & 3) {
-    case 0:
-      return {cos_r, sin_r};
-    case 1:
-      return {-sin_r, cos_r};
-    case 2:
-      return {-cos_r, -sin_r};
-    default:
-      return {sin_r, -cos_r};
-  }
+  // Quadrant q mod 4 without branches (they were mispredicted in the
+  // tables, where the quadrant changes from one entry to the next): odd
+  // quadrants rotate by pi/2, quadrants 2 and 3 by pi.
+  const long long quadrant = static_cast<long long>(q);
+  const bool odd = (quadrant & 1) != 0, flip = (quadrant & 2) != 0;
+  const double re = odd ? -sin_r : cos_r, im = odd ? cos_r : sin_r;
+  return flip ? Complex(-re, -im) : Complex(re, im);
 }
 inline Complex exp_finite(Complex z) { return std::exp(z.real()) * unit_phase(z.imag()); }
 
@@ -260,6 +261,38 @@ void bessel_j01_many(const double* z, double* j0, double* j1, int n) {
     j0[i] = pair.j0;
     j1[i] = pair.j1;
   }
+}
+
+// J1 alone at n points (the image rows need no J0): the same recurrence
+// as bessel_j01 for J1, eight interleaved.
+void bessel_j1_many(const double* z, double* j1, int n) {
+  constexpr int kLanes = 8;
+  const double* coefficients = bessel_table().c.data();
+  int i = 0;
+  for (; i + kLanes <= n; i += kLanes) {
+    bool tabulated = true;
+    for (int l = 0; l < kLanes; ++l) tabulated = tabulated && z[i + l] < kTableEnd;
+    if (!tabulated) {
+      for (int l = 0; l < kLanes; ++l) j1[i + l] = bessel_j01(z[i + l]).j1;
+      continue;
+    }
+    const double* c[kLanes];
+    double t[kLanes], b1[kLanes] = {}, b2[kLanes] = {};
+    for (int l = 0; l < kLanes; ++l) {
+      const int iv = static_cast<int>(z[i + l] * kIntervalsPerUnit);
+      t[l] = 2.0 * (z[i + l] * kIntervalsPerUnit - iv) - 1.0;
+      c[l] = coefficients + static_cast<std::size_t>(iv * kCoefficients * 2 + 1);
+    }
+    for (int m = kChebDegree; m >= 1; --m) {
+      for (int l = 0; l < kLanes; ++l) {
+        const double b0 = 2.0 * t[l] * b1[l] - b2[l] + c[l][2 * m];
+        b2[l] = b1[l];
+        b1[l] = b0;
+      }
+    }
+    for (int l = 0; l < kLanes; ++l) j1[i + l] = t[l] * b1[l] - b2[l] + c[l][0];
+  }
+  for (; i < n; ++i) j1[i] = bessel_j01(z[i]).j1;
 }
 
 // kernel_h0 at n radii r[i], through bessel_j01_many.
@@ -507,9 +540,28 @@ double scaled_panel_length(const CascadeGeometry& g, double h0) {
 
 // S(s) = sqrt((s + i nu)^2 + lambda^2), the branch ~ s + i nu for Re s -> +inf,
 // cuts running left from s = i(-nu +- lambda) (clear of the contour).
+// Principal square root of a finite z (the library's csqrt, with its
+// special-value handling, was a tenth of a new strip's cost).
+inline Complex principal_sqrt(Complex z) {
+  const double x = z.real(), y = z.imag();
+  const double r = std::sqrt(x * x + y * y);
+  if (r == 0.0) return {0.0, y};
+  const double t = std::sqrt(0.5 * (r + std::abs(x)));
+  if (x >= 0.0) return {t, 0.5 * y / t};
+  return {0.5 * std::abs(y) / t, std::copysign(t, y)};
+}
+
 Complex root_s(const CascadeGeometry& g, Complex s) {
   const Complex a = s + Complex(0.0, g.nu);
-  return std::sqrt(a + Complex(0.0, g.lambda)) * std::sqrt(a - Complex(0.0, g.lambda));
+  return principal_sqrt(a + Complex(0.0, g.lambda)) * principal_sqrt(a - Complex(0.0, g.lambda));
+}
+
+// z^n, n >= 1, by binary powering.
+inline Complex integer_power(Complex z, int n) {
+  Complex result(1.0, 0.0);
+  for (; n > 0; n >>= 1, z *= z)
+    if (n & 1) result *= z;
+  return result;
 }
 
 // Geometric grading toward both ends of [a, b] (near-singular corners).
@@ -683,7 +735,6 @@ FarContour far_contour(const CascadeGeometry& g, const Resolution& res,
   const GaussRule& rule = gauss(res.contour_nodes);
   const int n = res.contour_nodes;
   const Complex inv_2pi_i = 1.0 / Complex(0.0, 2.0 * kPi);
-  const double q = out.first_far;
   auto add_panel = [&](Complex a, Complex b, int kind) {
     const Complex half = 0.5 * (b - a), mid = 0.5 * (a + b);
     out.panel_mid.push_back(mid);
@@ -695,9 +746,10 @@ FarContour far_contour(const CascadeGeometry& g, const Resolution& res,
       const Complex log_zeta = s * g.e - g.beta * g.d * big_s;
       out.s.push_back(s);
       out.ds.push_back(half * rule.w[m]);
-      out.zeta.push_back(exp_finite(log_zeta));
+      const Complex zeta = exp_finite(log_zeta);
+      out.zeta.push_back(zeta);
       out.weight.push_back(inv_2pi_i * half * rule.w[m] * g.beta * big_s / (s + Complex(0.0, g.k)) *
-                           exp_finite(q * log_zeta));
+                           integer_power(zeta, out.first_far));
       out.kind.push_back(kind);
     }
   };
@@ -1102,10 +1154,13 @@ void far_kernel_samples(const Mesh& mesh, int nc, SigmaFree& out) {
   const int nb = mesh.n_blade();
   out.far_r.resize(nc);
   out.far_cos.resize(nc, nc);
+  // cos(m theta_c) = cos(pi j / (2 nc)) with j = m (2c + 1) mod 4 nc: 4 nc
+  // cosines instead of nc^2.
+  std::vector<double> cosines(static_cast<std::size_t>(4 * nc));
+  for (int j = 0; j < 4 * nc; ++j) cosines[j] = std::cos(kPi * j / (2.0 * nc));
   for (int c = 0; c < nc; ++c) {
-    const double th = kPi * (c + 0.5) / nc;
-    out.far_r[c] = 2.0 * std::cos(th);
-    for (int m = 0; m < nc; ++m) out.far_cos(m, c) = std::cos(m * th);
+    out.far_r[c] = 2.0 * cosines[2 * c + 1];
+    for (int m = 0; m < nc; ++m) out.far_cos(m, c) = cosines[(m * (2 * c + 1)) % (4 * nc)];
   }
   for (int c = 0; c < nc / 2; ++c) out.far_r[nc - 1 - c] = -out.far_r[c];
   if (nc % 2 == 1) out.far_r[nc / 2] = 0.0;
@@ -1154,6 +1209,28 @@ void far_kernel_by_series(const SigmaFree& parts, const Mesh& mesh, const Eigen:
     }
 }
 
+// The inverse of P. P is block lower triangular with p x p diagonal blocks
+// (the pressure at a node depends on the downwash upstream of it and on its
+// own panel's), and so is its inverse: block forward substitution,
+// X_II = P_II^{-1} (E_I - P_I,<I X_<I), costs a quarter of an LU with nb
+// right-hand sides.
+Eigen::MatrixXcd block_lower_inverse(const Eigen::MatrixXcd& to_p, int p) {
+  const int nb = static_cast<int>(to_p.rows());
+  Eigen::MatrixXcd inverse = Eigen::MatrixXcd::Zero(nb, nb);
+  for (int start = 0; start < nb; start += p) {
+    const int width = start + p;
+    Eigen::MatrixXcd rhs = Eigen::MatrixXcd::Zero(p, width);
+    rhs.rightCols(p).setIdentity();
+    if (start > 0)
+      multiply_add(-1.0, to_p.block(start, 0, p, start), inverse.topLeftCorner(start, start), false,
+                   rhs.leftCols(start));
+    Eigen::MatrixXcd diagonal = to_p.block(start, start, p, p);
+    solve_in_place(diagonal, rhs);
+    inverse.block(start, 0, p, width) = rhs;
+  }
+  return inverse;
+}
+
 std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Resolution& res,
                                             bool isolated) {
   const double h = scaled_panel_length(g, res.max_panel_length);
@@ -1179,11 +1256,7 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
   const int p = mesh.p();
   out->to_p = pressure_matrix(g, mesh);
   if (isolated) return out;
-  {
-    Eigen::MatrixXcd factors = out->to_p;
-    out->from_p = Eigen::MatrixXcd::Identity(nb, nb);
-    solve_in_place(factors, out->from_p);
-  }
+  out->from_p = block_lower_inverse(out->to_p, p);
   if (contour) far_kernel_samples(mesh, far_kernel_points(g, res), *out);
 
   // Wake: a_j + int_0^{x_j} a H(x_j - xi) dxi = 0, marched panel by panel.
@@ -1215,8 +1288,10 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
         for (int k = 0; k < p; ++k) c(j, k) += v * lag[k];
       }
     }
-    Eigen::MatrixXcd rhs(p, nb);
-    multiply_add(-1.0, b, all.topRows(first), false, rhs);
+    // The blade rows of `all` are the identity: only the wake rows multiply.
+    Eigen::MatrixXcd rhs = -b.leftCols(nb);
+    if (first > nb)
+      multiply_add(-1.0, b.rightCols(first - nb), all.middleRows(nb, first - nb), true, rhs);
     solve_in_place(c, rhs);
     all.middleRows(first, p) = rhs;
   }
@@ -1235,9 +1310,12 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
   for (int q = 1; q < n_img; ++q) image_ids.push_back(-q);
   // Node values of the sheet downwash per unit blade pressure.
   out->response.resize(nt, nb);
-  multiply_add(1.0, all, out->from_p, false, out->response);
+  out->response.topRows(nb) = out->from_p;
+  if (nt > nb)
+    multiply_add(1.0, all.bottomRows(nt - nb), out->from_p, false,
+                 out->response.bottomRows(nt - nb));
   Row row = Row::Zero(nt);
-  std::vector<double> bessel_z(nt), bessel_j0(nt), bessel_j1(nt);
+  std::vector<double> bessel_z(nt), bessel_j1(nt);
   for (int n : image_ids) {
     // Only nodes up to x = 2 - n e - beta |n| d (the trailing edge's upstream
     // Mach line) are reached.
@@ -1263,7 +1341,7 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
           const double du = u - mesh.x(j);
           bessel_z[j] = g.lambda * std::sqrt(du * (du + 2.0 * by));
         }
-        bessel_j01_many(bessel_z.data(), bessel_j0.data(), bessel_j1.data(), full_end);
+        bessel_j1_many(bessel_z.data(), bessel_j1.data(), full_end);
         for (int j = 0; j < full_end; ++j) {
           row[j] += factor * node_phase[j] * j1_over_z(bessel_z[j], bessel_j1[j]);
         }

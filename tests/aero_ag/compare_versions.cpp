@@ -1,0 +1,83 @@
+// Prints the converged coefficients of the adamczyk_goldstein core on a
+// fixed set of random cases, one line per case, so that two builds of the
+// core (for instance the current main and a working tree) can be compared
+// by compare_versions.sh. Uses only the public interface of
+// supersonic_cascade.hpp, which every version since 1.2.0 shares.
+//
+// Cases (seeded, the same in every build): M 1.05-2.5, axial Mach 0.3-0.95,
+// k 0.02-2, s/c 0.4-2, pivot -0.5-0.5, interblade phase anywhere at least
+// 0.02 rad from an acoustic resonance. Half of them come as strips: several
+// phases at one (M, k, s/c, stagger), as the framework asks for them.
+//
+// Output: "i mach k gap stagger ibpa pivot | re/im of l_hh l_ha l_ah l_aa |
+// error_estimate status" in %.17g, or "i ... | error TEXT"; the last line is
+// "seconds T" (CPU time of all evaluations).
+#include <astromic/errors.hpp>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <ctime>
+#include <exception>
+#include <string>
+
+#include "supersonic_cascade.hpp"
+
+namespace {
+
+// splitmix64: the same stream on every platform and standard library.
+struct Stream {
+  std::uint64_t state;
+  double uniform(double lo, double hi) {
+    std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    z ^= z >> 31;
+    return lo + (hi - lo) * static_cast<double>(z >> 11) * 0x1.0p-53;
+  }
+};
+
+double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int count = argc > 1 ? std::stoi(argv[1]) : 300;
+  const std::uint64_t seed = argc > 2 ? std::stoull(argv[2]) : 7;
+  using astromic::supersonic::SupersonicCascade;
+  const SupersonicCascade model;
+  Stream rng{seed};
+  double seconds = 0.0;
+  astromic::AeroCase c;
+  int phases_left = 0;
+  for (int i = 0; i < count; ++i) {
+    if (phases_left == 0) {
+      c.mach = rng.uniform(1.05, 2.5);
+      const double axial = rng.uniform(0.3, 0.95);
+      c.stagger_rad = std::acos(axial / c.mach);
+      c.reduced_frequency = rng.uniform(0.02, 2.0);
+      c.gap_chord = rng.uniform(0.4, 2.0);
+      c.pivot = rng.uniform(-0.5, 0.5);
+      // One case alone (a new strip) or a strip of 2-6 phases.
+      phases_left = rng.uniform(0.0, 1.0) < 0.5 ? 1 : 2 + static_cast<int>(rng.uniform(0.0, 5.0));
+    }
+    --phases_left;
+    do {
+      c.ibpa_rad = rng.uniform(-M_PI, M_PI);
+    } while (SupersonicCascade::resonance_margin(c) < 0.02);
+    std::printf("%d %.17g %.17g %.17g %.17g %.17g %.17g |", i, c.mach, c.reduced_frequency,
+                c.gap_chord, c.stagger_rad, c.ibpa_rad, c.pivot);
+    const double start = cpu_seconds();
+    try {
+      const astromic::AeroCoefficients r = model.evaluate(c);
+      seconds += cpu_seconds() - start;
+      for (const auto& l : {r.l_hh, r.l_ha, r.l_ah, r.l_aa})
+        std::printf(" %.17g %.17g", l.real(), l.imag());
+      std::printf(" | %.17g %d\n", r.error_estimate, static_cast<int>(r.status));
+    } catch (const std::exception& e) {
+      seconds += cpu_seconds() - start;
+      std::printf(" error %s\n", e.what());
+    }
+  }
+  std::printf("seconds %.6f\n", seconds);
+  return 0;
+}

@@ -1,7 +1,8 @@
 # Adamczyk-Goldstein supersonic cascade aerodynamics (aero plugin).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
-add_library(astromic_ag_core STATIC supersonic_cascade.cpp dense_kernels.cpp)
+add_library(astromic_ag_core STATIC supersonic_cascade.cpp collocation.cpp far_contour.cpp
+                                    special_functions.cpp dense_kernels.cpp)
 target_include_directories(astromic_ag_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # No BLAS/LAPACK: the small complex products and LU solves are in
 # dense_kernels.cpp (a library call's overhead dominated at these sizes, and

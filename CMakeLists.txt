@@ -37,6 +37,10 @@ if(NOT tomlplusplus_FOUND)
   target_include_directories(tomlplusplus::tomlplusplus INTERFACE ${TOMLPP_INCLUDE_DIR})
 endif()
 find_package(Threads REQUIRED)
+# results.json, manifest.json and --json output (nlohmann-json3-dev, headers only).
+find_package(nlohmann_json 3.10 REQUIRED)
+# SHA-256 digests of configs and plugins in the manifest (libssl-dev).
+find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
 # Optional: NLopt (libnlopt-cxx-dev) for the mistuning_design analysis.
 find_package(NLopt CONFIG QUIET)
 # Counter-based random streams of the mistuning statistics (librandom123-dev, headers only).

@@ -7,6 +7,7 @@ add_library(astromic_framework STATIC
   config/input_file.cpp
   plugins/plugin_registry.cpp
   plugins/plugin_probe.cpp
+  plugins/create_aero_model.cpp
   model/strip_flow.cpp
   model/aero_matrices.cpp
   model/study.cpp
@@ -37,7 +38,9 @@ target_include_directories(astromic_framework PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(astromic_framework PUBLIC BOOST_DLL_USE_STD_FS)
 target_link_libraries(astromic_framework PUBLIC
-  astromic::sdk astromic_eigen tomlplusplus::tomlplusplus Boost::headers Threads::Threads ${CMAKE_DL_LIBS})
+  astromic::sdk astromic_eigen tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Boost::headers
+  Threads::Threads ${CMAKE_DL_LIBS})
+target_link_libraries(astromic_framework PRIVATE OpenSSL::Crypto)
 target_include_directories(astromic_framework PRIVATE ${ASTROMIC_RANDOM123_INCLUDE_DIR})
 if(ASTROMIC_WITH_MPI)
   target_link_libraries(astromic_framework PUBLIC MPI::MPI_CXX)

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <astromic/version.hpp>
 #include <ctime>
 #include <exception>
@@ -32,35 +33,6 @@ std::string host_name() {
   char buffer[256] = {0};
   if (gethostname(buffer, sizeof(buffer) - 1) != 0) return "unknown";
   return buffer;
-}
-
-// A sweep can run for hours: say before it starts how much work it is.
-void report_work_units(const model::Study& study) {
-  const ParameterSet& p = study.analysis_parameters;
-  const auto count = [&](const std::string& list_key, const std::string& points_key) {
-    if (p.has(list_key)) return static_cast<long>(p.get_real_array(list_key).size());
-    return p.has(points_key) ? static_cast<long>(p.get_int(points_key)) : 0L;
-  };
-  std::string work;
-  if (study.analysis == "campbell" && p.has("points")) {
-    work = std::to_string(p.get_int("points")) + " rotor speeds";
-  } else if (study.analysis == "flutter_boundary" && p.has("scan_points")) {
-    const bool over_speed = p.has("sweep") && p.get_string("sweep") == "rotor_speed";
-    const long points = over_speed ? count("axial_mach", "axial_mach_points")
-                                   : count("rotor_speed_rad_s", "rotor_speed_points");
-    work = std::to_string(points) + (points == 1 ? " boundary point" : " boundary points") +
-           ", each a scan of " + std::to_string(p.get_int("scan_points")) +
-           " stability solves and a bisection";
-    if (p.has("stability_map") && p.get_bool("stability_map")) {
-      const long speeds = count("map_rotor_speed_rad_s", "map_rotor_speed_points");
-      const long machs = count("map_axial_mach", "map_axial_mach_points");
-      work += ", then a stability map of " + std::to_string(speeds) + " x " +
-              std::to_string(machs) + " = " + std::to_string(speeds * machs) + " solves";
-    }
-  }
-  if (work.empty()) return;
-  std::cerr << "astromic run: " << study.analysis << ": " << work << ", on " << study.threads
-            << " thread" << (study.threads == 1 ? "" : "s") << "\n";
 }
 
 // The hash of a config file for the manifest, read with the same limits as
@@ -108,7 +80,117 @@ results::Json manifest_json(const model::Study& study, const RunRequest& request
   return manifest;
 }
 
+// The number of values of a sweep axis: the explicit list when it is given,
+// else the range's point count (0 when neither applies).
+long long axis_size(const ParameterSet& p, const std::string& list_key,
+                    const std::string& points_key) {
+  if (p.has(list_key) && !p.get_real_array(list_key).empty())
+    return static_cast<long long>(p.get_real_array(list_key).size());
+  return p.has(points_key) ? static_cast<long long>(p.get_int(points_key)) : 0;
+}
+
+long long int_or(const ParameterSet& p, const std::string& key, long long fallback) {
+  return p.has(key) ? static_cast<long long>(p.get_int(key)) : fallback;
+}
+
 }  // namespace
+
+WorkEstimate estimate_work(const model::Study& study) {
+  const ParameterSet& p = study.analysis_parameters;
+  WorkEstimate w;
+  const std::string& a = study.analysis;
+  if (a == "campbell") {
+    w.units = std::max(1LL, int_or(p, "points", 1));
+    w.description = std::to_string(w.units) + " rotor speeds, an in-vacuo modal solve each";
+    w.key = "points";
+  } else if (a == "flutter_boundary") {
+    const bool over_speed = p.has("sweep") && p.get_string("sweep") == "rotor_speed";
+    const long long lines =
+        std::max(1LL, over_speed ? axis_size(p, "axial_mach", "axial_mach_points")
+                                 : axis_size(p, "rotor_speed_rad_s", "rotor_speed_points"));
+    const long long scan = std::max(1LL, int_or(p, "scan_points", 1));
+    w.units = lines * scan;
+    w.description = std::to_string(lines) + (lines == 1 ? " boundary line" : " boundary lines") +
+                    " x " + std::to_string(scan) +
+                    " scan points (stability solves; refinement and bisection add to them)";
+    w.key = "scan_points";
+    if (p.has("stability_map") && p.get_bool("stability_map")) {
+      const long long speeds = axis_size(p, "map_rotor_speed_rad_s", "map_rotor_speed_points");
+      const long long machs = axis_size(p, "map_axial_mach", "map_axial_mach_points");
+      w.units += speeds * machs;
+      w.description += ", then a stability map of " + std::to_string(speeds) + " x " +
+                       std::to_string(machs) + " solves";
+    }
+  } else if (a == "section_comparison") {
+    const long long stations =
+        p.has("span_stations") ? static_cast<long long>(p.get_real_array("span_stations").size())
+                               : 0;
+    w.units = 1 + stations;
+    w.description = "the beam and " + std::to_string(stations) + " typical sections";
+    w.key = "span_stations";
+  } else if (a == "mistuning_design") {
+    const long long points =
+        1 + (p.has("extra_operating_points")
+                 ? static_cast<long long>(p.get_real_array("extra_operating_points").size() / 2)
+                 : 0);
+    const long long starts = 1 + int_or(p, "random_starts", 0);
+    const long long evaluations = int_or(p, "max_evaluations", 1);
+    w.units = points * starts * evaluations;
+    w.description = "at most " + std::to_string(starts) + " starts x " +
+                    std::to_string(evaluations) + " evaluations x " + std::to_string(points) +
+                    " operating points";
+    w.key = "max_evaluations";
+  } else if (a == "mistuning_statistics") {
+    const long long samples = int_or(p, "samples", 1);
+    const long long spreads =
+        p.has("spreads") ? static_cast<long long>(p.get_real_array("spreads").size()) : 1;
+    const long long patterns =
+        p.has("intentional") ? static_cast<long long>(p.get_string_array("intentional").size()) : 1;
+    const long long points =
+        std::max(1LL, p.has("rotor_speeds_rad_s")
+                          ? static_cast<long long>(p.get_real_array("rotor_speeds_rad_s").size())
+                          : 1LL);
+    w.units = samples * spreads * patterns * points + int_or(p, "verify_samples", 0);
+    w.description = std::to_string(samples) + " samples x " + std::to_string(spreads) +
+                    " spreads x " + std::to_string(patterns) + " patterns x " +
+                    std::to_string(points) + " operating points";
+    w.key = "samples";
+  } else {
+    w.units = 1;
+    w.description = "one solve";
+  }
+  return w;
+}
+
+long long max_work_units(const model::Study& study) {
+  const toml::node* node = study.doc.find(kMaxWorkUnitsKey);
+  if (node && node->is_integer()) return node->as_integer()->get();
+  return kDefaultMaxWorkUnits;
+}
+
+void check_work_limit(const model::Study& study) {
+  const WorkEstimate w = estimate_work(study);
+  const long long limit = max_work_units(study);
+  if (w.units <= limit) return;
+  const std::string key = study.analysis + "." + w.key;
+  const bool given = !w.key.empty() && study.doc.find(key);
+  config::IssueList issues;
+  issues.add(given ? study.doc.location(key) : study.doc.location(study.analysis),
+             given ? key : study.analysis,
+             "the study is " + std::to_string(w.units) + " work units (" + w.description +
+                 "), more than max_work_units = " + std::to_string(limit) +
+                 "; make it smaller, or raise the limit (top-level `max_work_units = N` or "
+                 "--set max_work_units=N) if you mean it");
+  issues.throw_if_any();
+}
+
+std::string work_summary(const model::Study& study) {
+  const WorkEstimate w = estimate_work(study);
+  return std::to_string(w.units) + (w.units == 1 ? " work unit" : " work units") + " (" +
+         w.description + "), on " + std::to_string(study.threads) +
+         (study.threads == 1 ? " thread" : " threads") +
+         "; limit max_work_units = " + std::to_string(max_work_units(study));
+}
 
 results::Json plugin_json(const plugins::PluginRecord& r) {
   results::Json j = results::Json::object();
@@ -123,6 +205,7 @@ results::Json plugin_json(const plugins::PluginRecord& r) {
 
 void run_study(model::Study& study, const RunRequest& request) {
   const auto start = std::chrono::system_clock::now();
+  check_work_limit(study);  // before anything is created or computed
   std::vector<fs::path> config_files;
   for (const auto& file : study.doc.files_read()) config_files.emplace_back(file);
   // With MPI only rank 0 writes the results folder; the other ranks compute
@@ -158,7 +241,8 @@ void run_study(model::Study& study, const RunRequest& request) {
   writer->write_text("config.resolved.toml", resolved_toml);
   AnalysisRun run{study, *writer, results, progress};
   progress.report("running " + study.analysis + " for " + study.name);
-  if (request.report_work_units) report_work_units(study);
+  if (request.report_work_units)
+    std::cerr << "astromic run: " << study.analysis << ": " << work_summary(study) << "\n";
   analysis->run(run);
   writer->write_text("results.json", results.dump() + "\n");
   writer->write_manifest(manifest_json(study, request, start, resolved_toml));

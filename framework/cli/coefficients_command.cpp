@@ -13,6 +13,7 @@
 #include "config/config_document.hpp"
 #include "model/aero_matrices.hpp"
 #include "plots/gnuplot.hpp"
+#include "plugins/create_aero_model.hpp"
 #include "plugins/plugin_registry.hpp"
 #include "results/json.hpp"
 #include "results/results_writer.hpp"
@@ -176,12 +177,7 @@ int command_coefficients(const std::vector<std::string>& args, const std::string
     record = &registry.require(aero_name, PluginKind::aero_model);
     std::string text;
     for (const auto& p : params) text += p + "\n";
-    const auto doc = config::ConfigDocument::parse(text, "--param");
-    config::IssueList issues;
-    const ParameterSet values =
-        config::validate_section(doc, "", record->descriptor.parameters, {}, issues);
-    issues.throw_if_any();
-    model = registry.create_as<AeroModel>(*record, values);
+    model = plugins::create_aero_model(registry, aero_name, text, "--param");
   } catch (const config::ConfigError& e) {
     for (const auto& issue : e.issues()) std::cerr << "error: " << format_issue(issue) << "\n";
     return kExitUsage;

@@ -193,7 +193,9 @@ int command_check(const std::vector<std::string>& args) {
     const model::Study study =
         model::load_study(o.config, study_options(o), analyses::analysis_definitions());
     check_study_name(study, o.overrides);
+    analyses::check_work_limit(study);
     std::cout << o.config << ": ok (analysis " << study.analysis << ")\n";
+    std::cout << "  work: " << analyses::work_summary(study) << "\n";
     for (const auto& use : study.uses) {
       std::cout << "  [" << use.section << "] " << use.record->descriptor.name << " "
                 << use.record->descriptor.version << "  (" << use.record->file << ")\n";

@@ -56,6 +56,15 @@ std::vector<ParameterSpec> top_level_parameters() {
        64.0,
        {},
        "worker threads for independent work; 0 = all cores"},
+      {"max_work_units",
+       ParameterType::integer,
+       "1",
+       ParameterValue{std::int64_t{100000}},
+       1.0,
+       9.0e18,
+       {},
+       "largest study `check` and `run` accept, in work units (independent solves: samples x "
+       "spreads x patterns x points, boundary lines x scan points, Campbell speeds)"},
   };
 }
 

@@ -1,51 +1,63 @@
-// A small JSON value with deterministic output (keys in insertion order,
-// numbers in shortest round-trip form), so the same run gives the same bytes.
+// The JSON of results.json, manifest.json and `--json` output: a value held
+// by nlohmann::ordered_json (keys stay in insertion order) and written in
+// one fixed layout, so the same run gives the same bytes:
+// - objects one key per line, indented by 2;
+// - arrays of scalars on one line, "[1, 2.5, \"a\"]"; other arrays one
+//   element per line;
+// - numbers in the shortest form that reads back as the same double
+//   (std::to_chars), integers exactly, -0 as 0, NaN and infinity as null
+//   (an analysis that has no value writes null and says why).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
-#include <map>
 #include <memory>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
-#include <utility>
-#include <variant>
 #include <vector>
 
 namespace astromic::results {
 
 class Json {
  public:
-  using Array = std::vector<Json>;
-  using Object = std::vector<std::pair<std::string, Json>>;
+  Json();  ///< null
+  Json(std::nullptr_t);
+  Json(bool b);
+  Json(int i);
+  Json(std::int64_t i);
+  Json(std::size_t i);
+  Json(double x);
+  Json(const char* s);
+  Json(std::string s);
+  /// Any value already parsed or built with nlohmann::ordered_json.
+  explicit Json(nlohmann::ordered_json value);
+  Json(const Json& other);
+  Json(Json&& other) noexcept;  ///< leaves `other` fit only to be destroyed or assigned
+  Json& operator=(const Json& other);
+  Json& operator=(Json&& other) noexcept;
+  ~Json();
 
-  Json() : value_(nullptr) {}
-  Json(std::nullptr_t) : value_(nullptr) {}
-  Json(bool b) : value_(b) {}
-  Json(int i) : value_(static_cast<double>(i)) {}
-  Json(std::int64_t i) : value_(static_cast<double>(i)) {}
-  Json(std::size_t i) : value_(static_cast<double>(i)) {}
-  Json(double x) : value_(x) {}
-  Json(const char* s) : value_(std::string(s)) {}
-  Json(std::string s) : value_(std::move(s)) {}
-  Json(Array a) : value_(std::move(a)) {}
-  Json(Object o) : value_(std::move(o)) {}
-
-  static Json object() { return Json(Object{}); }
-  static Json array() { return Json(Array{}); }
+  static Json object();
+  static Json array();
   static Json numbers(const std::vector<double>& values);
 
-  /// Object: sets (or replaces) a member. Array: not allowed.
-  Json& set(const std::string& key, Json value);
-  /// Array: appends.
-  Json& push(Json value);
+  /// Object: sets (or replaces, in place) a member. Otherwise std::logic_error.
+  void set(const std::string& key, Json value);
+  /// Array: appends. Otherwise std::logic_error.
+  void push(Json value);
 
+  const nlohmann::ordered_json& value() const { return *value_; }
+  /// The layout above; indent 0 writes everything on one line.
   std::string dump(int indent = 2) const;
 
  private:
-  void write(std::string& out, int indent, int depth) const;
-  std::variant<std::nullptr_t, bool, double, std::string, Array, Object> value_;
+  // Behind a pointer so that only json.cpp (and code that uses value())
+  // compiles nlohmann's header, which costs seconds per file.
+  std::unique_ptr<nlohmann::ordered_json> value_;
 };
 
-/// Shortest decimal that reads back as the same double; NaN/inf as null.
+/// Shortest decimal that reads back as the same double; -0 as "0"; NaN and
+/// infinity as "null". Also used for numbers in CSV files and messages.
 std::string format_number(double x);
 
 }  // namespace astromic::results

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "config/input_file.hpp"
 
@@ -33,14 +34,6 @@ std::string shown(const fs::path& p) { return "'" + p.string() + "'"; }
 std::string errno_text() { return std::strerror(errno); }
 
 [[noreturn]] void refuse(const std::string& message) { throw ResultsDestinationError(message); }
-
-std::string without_space(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (c != ' ' && c != '\n' && c != '\r' && c != '\t') out += c;
-  }
-  return out;
-}
 
 bool lstat_path(const fs::path& p, struct stat& st) { return ::lstat(p.c_str(), &st) == 0; }
 
@@ -63,14 +56,13 @@ bool manifest_is_ours(const fs::path& dir) {
   } catch (const config::InputFileError&) {
     return false;
   }
-  const std::string compact = without_space(text);
-  const std::string marker =
-      "\"" + std::string(kResultsFormatKey) + "\":\"" + std::string(kResultsFormat) + "\"";
-  if (compact.find(marker) != std::string::npos) return true;
+  const auto manifest_json = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (!manifest_json.is_object()) return false;
+  const auto marker = manifest_json.find(kResultsFormatKey);
+  if (marker != manifest_json.end()) return *marker == kResultsFormat;
   // Run folders written before the marker existed: the manifest's own keys.
-  return compact.find("\"astromic_version\":") != std::string::npos &&
-         compact.find("\"command_line\":") != std::string::npos &&
-         compact.find("\"config_sha256\":") != std::string::npos;
+  return manifest_json.contains("astromic_version") && manifest_json.contains("command_line") &&
+         manifest_json.contains("config_sha256");
 }
 
 bool is_empty_folder(const fs::path& dir) {

@@ -1,5 +1,6 @@
-// SHA-256 (FIPS 180-4) for the manifest: plugin files and configs are
-// identified by content, so a results folder says exactly what produced it.
+// SHA-256 (FIPS 180-4, through OpenSSL's EVP digests) for the manifest:
+// plugin files and configs are identified by content, so a results folder
+// says exactly what produced it.
 #pragma once
 
 #include <filesystem>
@@ -8,8 +9,9 @@
 
 namespace astromic::results {
 
+/// Lower-case hex digest of `data`.
 std::string sha256_hex(std::string_view data);
-/// "" when the file cannot be read.
+/// Digest of a file's contents, read in blocks; "" when it cannot be read.
 std::string sha256_file(const std::filesystem::path& file);
 
 }  // namespace astromic::results

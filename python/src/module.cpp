@@ -18,6 +18,7 @@
 #include "config/config_document.hpp"
 #include "model/parallel.hpp"
 #include "model/study.hpp"
+#include "plugins/create_aero_model.hpp"
 #include "plugins/plugin_registry.hpp"
 
 namespace py = pybind11;
@@ -221,18 +222,6 @@ PyStudy loads(const std::string& text, const std::string& name,
 
 /// The aero plugin `name` created with `parameter_lines` (TOML key = value
 /// lines), validated against its parameter table as a config section is.
-std::shared_ptr<AeroModel> make_aero_model(const plugins::PluginRegistry& registry,
-                                           const std::string& name,
-                                           const std::string& parameter_lines) {
-  const plugins::PluginRecord& record = registry.require(name, PluginKind::aero_model);
-  const auto doc = config::ConfigDocument::parse(parameter_lines, "<parameters>");
-  config::IssueList issues;
-  const ParameterSet values =
-      config::validate_section(doc, "", record.descriptor.parameters, {}, issues);
-  issues.throw_if_any();
-  return registry.create_as<AeroModel>(record, values);
-}
-
 // Flat, already broadcast inputs (the Python side broadcasts); cases run on
 // `threads` threads with the GIL released.
 py::tuple coefficients(const std::string& aero, py::array_t<double, py::array::c_style> mach,
@@ -248,8 +237,8 @@ py::tuple coefficients(const std::string& aero, py::array_t<double, py::array::c
   }
   if (threads < 1) throw py::value_error("threads must be >= 1");
   plugins::PluginRegistry registry = plugins::make_registry({});
-  const std::shared_ptr<AeroModel> model =
-      translated([&] { return make_aero_model(registry, aero, parameter_lines); });
+  const std::shared_ptr<AeroModel> model = translated(
+      [&] { return plugins::create_aero_model(registry, aero, parameter_lines, "<parameters>"); });
 
   std::vector<AeroCase> cases(static_cast<std::size_t>(n));
   constexpr double kRadPerDeg = std::numbers::pi / 180.0;

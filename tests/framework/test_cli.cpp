@@ -10,34 +10,14 @@
 
 namespace fs = std::filesystem;
 using astromic::testing::fresh_dir;
+using astromic::testing::line_column;
 using astromic::testing::read_text;
+using astromic::testing::replace_first;
 using astromic::testing::run_cli;
+using astromic::testing::section_config;
 using astromic::testing::write_text;
 
 namespace {
-
-std::string base_config() { return read_text(fs::path(ASTROMIC_TEST_CONFIG_DIR) / "section.toml"); }
-
-std::string replace(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  if (pos != std::string::npos) text.replace(pos, from.size(), to);
-  return text;
-}
-
-// 1-based line and column of the first occurrence of `token`.
-std::pair<int, int> line_column(const std::string& text, const std::string& token) {
-  const auto pos = text.find(token);
-  int line = 1;
-  std::size_t line_start = 0;
-  for (std::size_t i = 0; i < pos; ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      line_start = i + 1;
-    }
-  }
-  return {line, static_cast<int>(pos - line_start) + 1};
-}
 
 struct BadConfig {
   std::string name;
@@ -49,28 +29,29 @@ struct BadConfig {
 };
 
 std::vector<BadConfig> bad_configs() {
-  const std::string base = base_config();
+  const std::string base = section_config();
   std::vector<BadConfig> cases;
-  cases.push_back({"syntax_error", replace(base, "mass_ratio = 20.0", "mass_ratio = = 20.0"),
+  cases.push_back({"syntax_error", replace_first(base, "mass_ratio = 20.0", "mass_ratio = = 20.0"),
                    "mass_ratio = = 20.0", "", "TOML syntax error", false});
   cases.push_back({"unknown_key",
-                   replace(base, "mass_ratio = 20.0", "mass_ratio = 20.0\ncolour = 3"), "colour",
-                   "structure.colour", "unknown key"});
-  cases.push_back({"near_miss_key", replace(base, "mass_ratio = 20.0", "mass_raito = 20.0"),
+                   replace_first(base, "mass_ratio = 20.0", "mass_ratio = 20.0\ncolour = 3"),
+                   "colour", "structure.colour", "unknown key"});
+  cases.push_back({"near_miss_key", replace_first(base, "mass_ratio = 20.0", "mass_raito = 20.0"),
                    "mass_raito", "structure.mass_raito", "did you mean 'mass_ratio'"});
-  cases.push_back({"wrong_type", replace(base, "mass_ratio = 20.0", "mass_ratio = \"heavy\""),
+  cases.push_back({"wrong_type", replace_first(base, "mass_ratio = 20.0", "mass_ratio = \"heavy\""),
                    "\"heavy\"", "structure.mass_ratio", "expected a number"});
-  cases.push_back({"missing_key", replace(base, "analysis = \"stability\"\n", ""), "# A small",
-                   "analysis", "missing required key", false});
-  cases.push_back({"out_of_range", replace(base, "elastic_axis = -0.2", "elastic_axis = 3.0"),
+  cases.push_back({"missing_key", replace_first(base, "analysis = \"stability\"\n", ""),
+                   "# A small", "analysis", "missing required key", false});
+  cases.push_back({"out_of_range", replace_first(base, "elastic_axis = -0.2", "elastic_axis = 3.0"),
                    "3.0", "structure.elastic_axis", "outside the allowed range [-1, 1]"});
   cases.push_back({"missing_include",
-                   replace(base, "plugin = \"typical_section\"",
-                           "plugin = \"typical_section\"\ninclude = \"no_such_blade.toml\""),
+                   replace_first(base, "plugin = \"typical_section\"",
+                                 "plugin = \"typical_section\"\ninclude = \"no_such_blade.toml\""),
                    "\"no_such_blade.toml\"", "include", "does not exist"});
-  cases.push_back({"unknown_plugin", replace(base, "\"typical_section\"", "\"typical_sektion\""),
+  cases.push_back({"unknown_plugin",
+                   replace_first(base, "\"typical_section\"", "\"typical_sektion\""),
                    "\"typical_sektion\"", "structure.plugin", "did you mean 'typical_section'"});
-  cases.push_back({"unknown_section", replace(base, "[stability]", "[stabilty]"), "stabilty",
+  cases.push_back({"unknown_section", replace_first(base, "[stability]", "[stabilty]"), "stabilty",
                    "stabilty", "did you mean 'stability'"});
   return cases;
 }
@@ -106,8 +87,8 @@ INSTANTIATE_TEST_SUITE_P(Table, BadConfigTest, ::testing::ValuesIn(bad_configs()
 
 TEST(Cli, AllIssuesOfAConfigAreReportedTogether) {
   const fs::path dir = fresh_dir("many_issues");
-  std::string text = replace(base_config(), "mass_ratio = 20.0", "mass_raito = 20.0");
-  text = replace(text, "elastic_axis = -0.2", "elastic_axis = 3.0");
+  std::string text = replace_first(section_config(), "mass_ratio = 20.0", "mass_raito = 20.0");
+  text = replace_first(text, "elastic_axis = -0.2", "elastic_axis = 3.0");
   write_text(dir / "case.toml", text);
   const auto result = run_cli("check case.toml", dir);
   EXPECT_EQ(result.exit_code, 2);
@@ -117,7 +98,7 @@ TEST(Cli, AllIssuesOfAConfigAreReportedTogether) {
 
 TEST(Cli, RunTwiceGivesByteIdenticalResults) {
   const fs::path dir = fresh_dir("twice");
-  write_text(dir / "case.toml", base_config());
+  write_text(dir / "case.toml", section_config());
   const auto first = run_cli("run case.toml -o a", dir);
   ASSERT_EQ(first.exit_code, 0) << first.err;
   const auto second = run_cli("run case.toml -o b", dir);
@@ -137,7 +118,7 @@ TEST(Cli, RunTwiceGivesByteIdenticalResults) {
 
 TEST(Cli, ExistingResultsNeedForce) {
   const fs::path dir = fresh_dir("force");
-  write_text(dir / "case.toml", base_config());
+  write_text(dir / "case.toml", section_config());
   ASSERT_EQ(run_cli("run case.toml -o out", dir).exit_code, 0);
   const auto again = run_cli("run case.toml -o out", dir);
   EXPECT_EQ(again.exit_code, 2);
@@ -147,7 +128,7 @@ TEST(Cli, ExistingResultsNeedForce) {
 
 TEST(Cli, SetOverridesAnyValueAndIsValidated) {
   const fs::path dir = fresh_dir("set");
-  write_text(dir / "case.toml", base_config());
+  write_text(dir / "case.toml", section_config());
   const auto ok = run_cli("run case.toml -o out --set structure.reduced_velocity=1.5", dir);
   ASSERT_EQ(ok.exit_code, 0) << ok.err;
   EXPECT_NE(read_text(dir / "out" / "config.resolved.toml").find("reduced_velocity = 1.5"),
@@ -186,7 +167,7 @@ TEST(Cli, ConfigFilePathsAreRelativeToTheConfig) {
   const fs::path dir = fresh_dir("relative_paths");
   fs::create_directories(dir / "study");
   write_text(dir / "study" / "scales.csv", "blade,scale\n0,1.02\n1,0.98\n2,1.01\n3,0.99\n");
-  const std::string config = base_config() +
+  const std::string config = section_config() +
                              "\n[mistuning]\nplugin = \"explicit\"\nfamily = \"torsion\"\n"
                              "csv_file = \"scales.csv\"\n";
   write_text(dir / "study" / "mistuned.toml", config);

@@ -18,11 +18,10 @@ namespace fs = std::filesystem;
 using astromic::testing::fresh_dir;
 using astromic::testing::read_text;
 using astromic::testing::run_cli;
+using astromic::testing::section_config;
 using astromic::testing::write_text;
 
 namespace {
-
-std::string base_config() { return read_text(fs::path(ASTROMIC_TEST_CONFIG_DIR) / "section.toml"); }
 
 // Bounded, so that a hang is a failure and not a stuck test suite.
 astromic::testing::CliResult run_bounded(const std::string& args, const fs::path& cwd,
@@ -42,7 +41,7 @@ void expect_refused(const astromic::testing::CliResult& r, const std::string& wo
 
 TEST(CliSafety, ForceRefusesWhatAstromicDidNotWrite) {
   const fs::path dir = fresh_dir("cli_force_refusals");
-  write_text(dir / "case.toml", base_config());
+  write_text(dir / "case.toml", section_config());
   write_text(dir / "user" / "thesis.tex", "precious");
   expect_refused(run_bounded("run case.toml -o user --force --progress", dir),
                  "not an astromic results folder");
@@ -67,7 +66,7 @@ TEST(CliSafety, ForceRefusesWhatAstromicDidNotWrite) {
   expect_refused(run_bounded("run res/config.resolved.toml -o res --force --progress", dir),
                  "holds the config file");
   fs::create_directories(dir / "res" / "inside");
-  write_text(dir / "res" / "inside" / "case.toml", base_config());
+  write_text(dir / "res" / "inside" / "case.toml", section_config());
   expect_refused(run_bounded("run case.toml -o ../../res --force --progress", dir / "res/inside"),
                  "holds the current working directory");
   // Its own results folder is replaced, through a trailing slash too.
@@ -84,7 +83,7 @@ TEST(CliSafety, NameMustBeAPlainFolderName) {
   write_text(dir / "victim" / "keep.txt", "precious");
   for (const std::string& name : std::vector<std::string>{
            "/tmp/astromic_abs", "../victim", "..", ".", "", "a/b", (dir / "victim").string()}) {
-    std::string text = base_config();
+    std::string text = section_config();
     text.replace(text.find("\"section_flutter\""), 17, "\"" + name + "\"");
     write_text(dir / "case.toml", text);
     const auto check = run_bounded("check case.toml", dir);
@@ -103,7 +102,7 @@ TEST(CliSafety, NameMustBeAPlainFolderName) {
 
 TEST(CliSafety, ConcurrentRunIntoTheSameFolderIsRefused) {
   const fs::path dir = fresh_dir("cli_lock");
-  write_text(dir / "case.toml", base_config());
+  write_text(dir / "case.toml", section_config());
   {
     // Another run holds the folder (this process, between start and commit).
     astromic::results::ResultsWriter holder(dir / "out", false);
@@ -119,7 +118,7 @@ TEST(CliSafety, ConcurrentRunIntoTheSameFolderIsRefused) {
 
 TEST(CliSafety, TwoSimultaneousRunsNeverBothWrite) {
   const fs::path dir = fresh_dir("cli_race");
-  write_text(dir / "case.toml", base_config());
+  write_text(dir / "case.toml", section_config());
   ASSERT_EQ(run_bounded("run case.toml -o out", dir).exit_code, 0);
   // Both started at once; each either writes or is refused, and the folder
   // is a complete results folder at the end.
@@ -146,7 +145,7 @@ TEST(CliSafety, InputsAreRegularFilesOfBoundedSize) {
   expect_refused(run_bounded("check folder.toml", dir), "is a directory");
   expect_refused(run_bounded("check /dev/zero", dir), "character device");
   // Includes: each refused at the include line.
-  const std::string base = base_config();
+  const std::string base = section_config();
   const auto with_include = [&](const std::string& target) {
     std::string text = base;
     const std::string anchor = "plugin = \"typical_section\"";
@@ -175,7 +174,7 @@ TEST(CliSafety, InputsAreRegularFilesOfBoundedSize) {
 
 TEST(CliSafety, ThreadsSetAndEnvironmentAreValidated) {
   const fs::path dir = fresh_dir("cli_knobs");
-  write_text(dir / "case.toml", base_config());
+  write_text(dir / "case.toml", section_config());
   for (const char* threads : {"-3", "0", "100000", "1025"}) {
     const auto r = run_bounded(std::string("run case.toml --progress --threads=") + threads, dir);
     expect_refused(r, "1..1024");

@@ -9,35 +9,20 @@
 
 namespace fs = std::filesystem;
 using astromic::testing::fresh_dir;
+using astromic::testing::line_column;
 using astromic::testing::read_text;
+using astromic::testing::replace_first;
 using astromic::testing::run_cli;
+using astromic::testing::section_config;
 using astromic::testing::write_text;
 
 namespace {
 
-std::string base_config() { return read_text(fs::path(ASTROMIC_TEST_CONFIG_DIR) / "section.toml"); }
-
-std::string replace(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  if (pos != std::string::npos) text.replace(pos, from.size(), to);
-  return text;
-}
-
 // "case.toml:line:column:" of `token` where it first follows `context`.
 std::string located(const std::string& text, const std::string& token,
                     const std::string& context = "") {
-  const auto pos = text.find(token, text.find(context));
-  EXPECT_NE(pos, std::string::npos) << token;
-  int line = 1;
-  std::size_t line_start = 0;
-  for (std::size_t i = 0; i < pos && pos != std::string::npos; ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      line_start = i + 1;
-    }
-  }
-  return "case.toml:" + std::to_string(line) + ":" + std::to_string(pos - line_start + 1) + ":";
+  const auto [line, column] = line_column(text, token, context);
+  return "case.toml:" + std::to_string(line) + ":" + std::to_string(column) + ":";
 }
 
 struct EarlyCase {
@@ -51,9 +36,9 @@ struct EarlyCase {
 
 // The stability study with its [stability] section replaced by `section`.
 std::string with_analysis(const std::string& analysis, const std::string& section) {
-  std::string text =
-      replace(base_config(), "analysis = \"stability\"", "analysis = \"" + analysis + "\"");
-  return replace(text, "[stability]\nfamilies = [\"flap\", \"torsion\"]", section);
+  std::string text = replace_first(section_config(), "analysis = \"stability\"",
+                                   "analysis = \"" + analysis + "\"");
+  return replace_first(text, "[stability]\nfamilies = [\"flap\", \"torsion\"]", section);
 }
 
 std::vector<EarlyCase> early_cases() {
@@ -98,24 +83,24 @@ std::vector<EarlyCase> early_cases() {
         "flutter_boundary.axial_mach_points", "not both");
   }
   {
-    const std::string t = replace(base_config(), "families = [\"flap\", \"torsion\"]",
-                                  "families = [\"flap\"]\nfrequency_window = [1.3, 0.7]");
+    const std::string t = replace_first(section_config(), "families = [\"flap\", \"torsion\"]",
+                                        "families = [\"flap\"]\nfrequency_window = [1.3, 0.7]");
     add("window_reversed", t, "frequency_window", "[1.3, 0.7]", "stability.frequency_window",
         "reversed or empty");
   }
   {
-    const std::string t = replace(base_config(), "families = [\"flap\", \"torsion\"]",
-                                  "families = [\"flap\"]\nfrequency_window = [0.7]");
+    const std::string t = replace_first(section_config(), "families = [\"flap\", \"torsion\"]",
+                                        "families = [\"flap\"]\nfrequency_window = [0.7]");
     add("window_one_number", t, "frequency_window", "[0.7]", "stability.frequency_window",
         "2 numbers");
   }
   {
     const std::string t =
-        replace(base_config(), "families = [\"flap\", \"torsion\"]", "families = []");
+        replace_first(section_config(), "families = [\"flap\", \"torsion\"]", "families = []");
     add("no_family", t, "families", "[]", "stability.families", "no mode family");
   }
   {
-    const std::string t = replace(base_config(), "blade_count = 4", "blade_count = 5") +
+    const std::string t = replace_first(section_config(), "blade_count = 4", "blade_count = 5") +
                           "\n[mistuning]\nplugin = \"alternate\"\nfamily = \"torsion\"\n"
                           "odd_scale = 1.02\n";
     add("odd_blade_count_alternate", t, "", "[mistuning]", "mistuning", "even blade count");
@@ -123,7 +108,7 @@ std::vector<EarlyCase> early_cases() {
   {
     // With 40 blades and a spread of 10, some draw is <= 0 whatever the
     // random stream (each has probability 0.46).
-    const std::string t = replace(base_config(), "blade_count = 4", "blade_count = 40") +
+    const std::string t = replace_first(section_config(), "blade_count = 4", "blade_count = 40") +
                           "\n[mistuning]\nplugin = \"random\"\nfamily = \"torsion\"\n"
                           "standard_deviation = 10.0\n";
     add("random_draw_not_positive", t, "", "[mistuning]", "mistuning", "<= 0");
@@ -147,19 +132,19 @@ std::vector<EarlyCase> early_cases() {
         "no span station");
   }
   {
-    const std::string t = replace(base_config(), "rotor_speed_rad_s = 0.0\n", "");
+    const std::string t = replace_first(section_config(), "rotor_speed_rad_s = 0.0\n", "");
     add("operating_point_without_speed", t, "", "[operating_point]", "operating_point.rotor_speed",
         "needs the rotor speed");
   }
   {
-    const std::string t =
-        replace(base_config(), "[operating_point]\nrotor_speed_rad_s = 0.0\naxial_mach = 0.0",
-                "operating_point = [1, 2]");
+    const std::string t = replace_first(
+        section_config(), "[operating_point]\nrotor_speed_rad_s = 0.0\naxial_mach = 0.0",
+        "operating_point = [1, 2]");
     add("operating_point_scalar", t, "", "[1, 2]", "operating_point", "expected a table");
   }
-  cases.push_back({"operating_point_set_scalar", base_config(), "--set operating_point=5",
+  cases.push_back({"operating_point_set_scalar", section_config(), "--set operating_point=5",
                    "--set operating_point=5:", "operating_point", "expected a table"});
-  cases.push_back({"set_unknown_bare_word", base_config(), "--set stability.colour=red",
+  cases.push_back({"set_unknown_bare_word", section_config(), "--set stability.colour=red",
                    "--set stability.colour=red:", "stability.colour", "unknown key"});
   {
     // The beam compared with itself, through --set: located at the --set.
@@ -172,6 +157,20 @@ std::vector<EarlyCase> early_cases() {
                      "--set section_comparison.section_plugin=beam_galerkin:",
                      "section_comparison.section_plugin", "compared with itself"});
     (void)config;
+  }
+  {
+    // Above max_work_units: refused at the key that sets the size.
+    const std::string t =
+        with_analysis("mistuning_statistics",
+                      "[mistuning_statistics]\nspreads = [0.0, 0.01]\nsamples = 10000000");
+    add("work_limit_statistics", t, "samples", "10000000", "mistuning_statistics.samples",
+        "20000000 work units (10000000 samples x 2 spreads x 1 patterns x 1 operating points), "
+        "more than max_work_units = 100000");
+    const std::string c =
+        with_analysis("campbell", "[campbell]\nrotor_speed_stop_rad_s = 500.0\npoints = 50");
+    add("work_limit_lowered",
+        replace_first(c, "analysis = \"campbell\"", "analysis = \"campbell\"\nmax_work_units = 10"),
+        "points", "50", "campbell.points", "50 work units (50 rotor speeds");
   }
   return cases;
 }
@@ -197,6 +196,23 @@ TEST_P(EarlyCheck, CheckAndRunRefuseWithLocation) {
   }
 }
 
+// `check` says how large a study is before anyone runs it, and a study
+// above the limit runs once the limit is raised on purpose.
+TEST(EarlyCheck, CheckPrintsTheWorkEstimateAndTheLimitCanBeRaised) {
+  const fs::path dir = fresh_dir("early_work_estimate");
+  write_text(dir / "case.toml",
+             with_analysis("campbell", "[campbell]\nrotor_speed_stop_rad_s = 500.0\npoints = 61"));
+  const auto check = run_cli("check case.toml", dir);
+  EXPECT_EQ(check.exit_code, 0) << check.err;
+  EXPECT_NE(check.out.find("work: 61 work units (61 rotor speeds"), std::string::npos) << check.out;
+  EXPECT_NE(check.out.find("limit max_work_units = 100000"), std::string::npos) << check.out;
+  const auto lowered = run_cli("check case.toml --set max_work_units=60", dir);
+  EXPECT_EQ(lowered.exit_code, 2) << lowered.out;
+  EXPECT_NE(lowered.err.find("more than max_work_units = 60"), std::string::npos) << lowered.err;
+  const auto raised = run_cli("check case.toml --set max_work_units=61", dir);
+  EXPECT_EQ(raised.exit_code, 0) << raised.err;
+}
+
 INSTANTIATE_TEST_SUITE_P(Table, EarlyCheck, ::testing::ValuesIn(early_cases()),
                          [](const auto& info) { return info.param.name; });
 
@@ -205,9 +221,9 @@ INSTANTIATE_TEST_SUITE_P(Table, EarlyCheck, ::testing::ValuesIn(early_cases()),
 // nothing (it used to write empty results and a gnuplot error log).
 TEST(EarlyCheck, FrequencyWindowWithoutModesIsAnError) {
   const fs::path dir = fresh_dir("early_empty_window");
-  const std::string text = replace(base_config(), "families = [\"flap\", \"torsion\"]",
-                                   "families = [\"flap\", \"torsion\"]\n"
-                                   "frequency_window = [50.0, 60.0]");
+  const std::string text = replace_first(section_config(), "families = [\"flap\", \"torsion\"]",
+                                         "families = [\"flap\", \"torsion\"]\n"
+                                         "frequency_window = [50.0, 60.0]");
   write_text(dir / "case.toml", text);
   const auto result = run_cli("run case.toml -o out", dir);
   EXPECT_EQ(result.exit_code, 2) << result.err;

@@ -17,28 +17,21 @@
 namespace fs = std::filesystem;
 using astromic::testing::fresh_dir;
 using astromic::testing::read_text;
+using astromic::testing::replace_first;
 using astromic::testing::run_cli;
+using astromic::testing::section_config;
 using astromic::testing::write_text;
 
 namespace {
-
-std::string base_config() { return read_text(fs::path(ASTROMIC_TEST_CONFIG_DIR) / "section.toml"); }
-
-std::string replace(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  if (pos != std::string::npos) text.replace(pos, from.size(), to);
-  return text;
-}
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 TEST(HonestResults, NanFromALoadedAeroPluginStopsTheRunNamingPluginAndCase) {
   const fs::path dir = fresh_dir("honest_nan_library");
-  std::string text = replace(base_config(), "analysis = \"stability\"",
-                             "analysis = \"stability\"\nplugin_paths = [\"" +
-                                 std::string(ASTROMIC_BAD_PLUGIN_DIR) + "\"]");
-  text = replace(text, "plugin = \"theodorsen\"", "plugin = \"nan_aero\"");
+  std::string text = replace_first(section_config(), "analysis = \"stability\"",
+                                   "analysis = \"stability\"\nplugin_paths = [\"" +
+                                       std::string(ASTROMIC_BAD_PLUGIN_DIR) + "\"]");
+  text = replace_first(text, "plugin = \"theodorsen\"", "plugin = \"nan_aero\"");
   write_text(dir / "case.toml", text);
   const auto run = run_cli("run case.toml -o out", dir);
   EXPECT_EQ(run.exit_code, 1) << run.err;
@@ -108,13 +101,13 @@ std::string error_of_cascade_modes(const std::string& config) {
 }
 
 TEST(HonestResults, NanFromBuiltInAeroAndSolverIsAnErrorNamingThePlugin) {
-  const std::string aero =
-      error_of_cascade_modes(replace(base_config(), "\"theodorsen\"", "\"builtin_nan_aero\""));
+  const std::string aero = error_of_cascade_modes(
+      replace_first(section_config(), "\"theodorsen\"", "\"builtin_nan_aero\""));
   EXPECT_NE(aero.find("aero plugin 'builtin_nan_aero' returned l_aa = (1,inf)"), std::string::npos)
       << aero;
   EXPECT_NE(aero.find("IBPA "), std::string::npos) << aero;
   const std::string solver =
-      error_of_cascade_modes(base_config() + "\n[solver]\nplugin = \"builtin_nan_solver\"\n");
+      error_of_cascade_modes(section_config() + "\n[solver]\nplugin = \"builtin_nan_solver\"\n");
   EXPECT_NE(solver.find("solver plugin 'builtin_nan_solver' returned NaN or infinity"),
             std::string::npos)
       << solver;
@@ -123,10 +116,11 @@ TEST(HonestResults, NanFromBuiltInAeroAndSolverIsAnErrorNamingThePlugin) {
 // One frequency iteration cannot reach a tolerance of 1e-12 (the fixed-point
 // scan, which would find the fixed point anyway, is off).
 std::string unconverged_config(const std::string& mode) {
-  return replace(base_config(), "families = [\"flap\", \"torsion\"]",
-                 "families = [\"flap\", \"torsion\"]\nmax_iterations = 1\nfixed_point_scan = false\n"
-                 "iteration_tolerance = 1e-12\nunconverged_modes = \"" +
-                     mode + "\"");
+  return replace_first(
+      section_config(), "families = [\"flap\", \"torsion\"]",
+      "families = [\"flap\", \"torsion\"]\nmax_iterations = 1\nfixed_point_scan = false\n"
+      "iteration_tolerance = 1e-12\nunconverged_modes = \"" +
+          mode + "\"");
 }
 
 TEST(HonestResults, UnconvergedModesFailTheRunUnlessReported) {
@@ -145,8 +139,7 @@ TEST(HonestResults, UnconvergedModesFailTheRunUnlessReported) {
   EXPECT_NE(reported.err.find("not converged after 1 iterations"), std::string::npos)
       << reported.err;
   const std::string json = read_text(dir / "reported" / "results.json");
-  EXPECT_NE(json.find("\"converged\": false,\n  \"unconverged\": [\"mode "),
-            std::string::npos)
+  EXPECT_NE(json.find("\"converged\": false,\n  \"unconverged\": [\"mode "), std::string::npos)
       << json;
   // Stability is not claimed when a mode of interest did not converge.
   EXPECT_NE(json.find("\"stable\": null"), std::string::npos) << json;
@@ -156,7 +149,7 @@ TEST(HonestResults, UnconvergedModesFailTheRunUnlessReported) {
 
 TEST(HonestResults, ConvergedRunSaysSo) {
   const fs::path dir = fresh_dir("honest_converged");
-  write_text(dir / "case.toml", base_config());
+  write_text(dir / "case.toml", section_config());
   const auto run = run_cli("run case.toml -o out", dir);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const std::string json = read_text(dir / "out" / "results.json");

@@ -1,12 +1,13 @@
-// Results plumbing: SHA-256 against FIPS 180-4 test vectors, deterministic
-// JSON numbers, atomic results folders.
+// Results plumbing: SHA-256 against the FIPS 180-4 test vectors (the
+// manifest's digests), atomic results folders, CSV quoting. The JSON format is
+// in test_results_format.cpp.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
-#include "results/json.hpp"
 #include "results/results_writer.hpp"
 #include "results/sha256.hpp"
 
@@ -22,15 +23,15 @@ TEST(Sha256, FipsTestVectors) {
             "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
 }
 
-TEST(Json, NumbersRoundTripAndNonFiniteIsNull) {
-  for (double x : {0.1, 1.0 / 3.0, -2.5e-300, 6.02214076e23, 1391.1}) {
-    EXPECT_EQ(std::strtod(format_number(x).c_str(), nullptr), x);
-  }
-  EXPECT_EQ(format_number(std::nan("")), "null");
-  Json j = Json::object();
-  j.set("b", 1);
-  j.set("a", Json::numbers({1.5, 2}));
-  EXPECT_EQ(j.dump(0), "{\"b\":1,\"a\":[1.5, 2]}");
+TEST(Sha256, FileDigestEqualsTextDigest) {
+  const fs::path dir = fs::temp_directory_path() / "astromic_test_sha256_file";
+  fs::create_directories(dir);
+  // Longer than one read block, not a multiple of it.
+  const std::string text(200000, 'a');
+  { std::ofstream(dir / "f", std::ios::binary) << text; }
+  EXPECT_EQ(sha256_file(dir / "f"), sha256_hex(text));
+  EXPECT_EQ(sha256_file(dir / "missing"), "");
+  fs::remove_all(dir);
 }
 
 TEST(ResultsWriter, NothingAppearsUnlessCommitted) {

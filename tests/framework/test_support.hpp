@@ -1,12 +1,15 @@
 // Helpers for tests that run the astromic command line.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 
 namespace astromic::testing {
 
@@ -43,6 +46,40 @@ inline CliResult run_cli(const std::string& args, const std::filesystem::path& c
   result.err = read_text(err_file);
   return result;
 }
+
+/// `text` with the first `from` replaced by `to`; a test failure when `from`
+/// is missing (the config the test edits has changed).
+inline std::string replace_first(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  if (pos != std::string::npos) text.replace(pos, from.size(), to);
+  return text;
+}
+
+/// 1-based line and column of the first `token` at or after the first
+/// `context` in `text`.
+inline std::pair<int, int> line_column(const std::string& text, const std::string& token,
+                                       const std::string& context = "") {
+  const auto pos = text.find(token, text.find(context));
+  EXPECT_NE(pos, std::string::npos) << token;
+  int line = 1;
+  std::size_t line_start = 0;
+  for (std::size_t i = 0; i < pos && pos != std::string::npos; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      line_start = i + 1;
+    }
+  }
+  return {line, static_cast<int>(pos - line_start) + 1};
+}
+
+#ifdef ASTROMIC_TEST_CONFIG_DIR
+/// tests/framework/configs/section.toml: a stability study of one typical
+/// section with Theodorsen aerodynamics, cheap enough for any CLI test.
+inline std::string section_config() {
+  return read_text(std::filesystem::path(ASTROMIC_TEST_CONFIG_DIR) / "section.toml");
+}
+#endif
 
 /// A fresh, empty temporary folder for one test.
 inline std::filesystem::path fresh_dir(const std::string& name) {

@@ -31,6 +31,7 @@ add_library(astromic_framework STATIC
   analyses/sensitivities_analysis.cpp
   analyses/mistuning_design.cpp
   analyses/mistuning_statistics.cpp
+  analyses/mistuning_statistics_aero_table.cpp
   analyses/mistuning_statistics_random.cpp
   analyses/mistuning_statistics_solver.cpp)
 target_include_directories(astromic_framework PUBLIC

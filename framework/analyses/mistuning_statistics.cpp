@@ -89,16 +89,17 @@ std::vector<ParameterSpec> statistics_parameters() {
                    ">= 0: rerun only this unit of samples.csv as a plain stability run (exact "
                    "frequency iteration of every mode of interest)"));
   p.push_back(spec("verify_samples", T::integer, "1", ParameterValue{std::int64_t{0}}, 0.0, 1e6,
-                   "also solve n units (spread evenly over the units) the exact way and report the "
-                   "largest mu_bar difference"));
+                   "also solve n units (spread evenly over the units) the exact way, report the "
+                   "largest mu_bar difference and write verification.csv"));
   p.push_back(spec("aero_table", T::boolean, "", ParameterValue{true}, {}, {},
                    "tabulate the aerodynamics in frequency once per operating point (false: "
                    "exact aerodynamics at every frequency)"));
   p.push_back(spec("aero_table_frequency_ratio", T::real_array, "1",
                    ParameterValue{std::vector<double>{0.85, 1.15}}, 0.01, 100.0,
                    "[min, max] of omega / omega0 covered by the table"));
-  p.push_back(spec("aero_table_tolerance", T::real, "1", ParameterValue{1e-4}, 1e-12, 1e-2,
-                   "relative interpolation error at which the table stops refining"));
+  p.push_back(spec("aero_table_tolerance", T::real, "1", ParameterValue{1e-6}, 1e-12, 1e-2,
+                   "interpolation error of each (strip, phase) coefficient, relative to max(1, "
+                   "max |l|) of its case, at which the table stops refining"));
   return p;
 }
 
@@ -113,7 +114,7 @@ struct Settings {
   double odd_scale = 1.1, even_scale = 0.9;
   std::vector<OperatingPoint> points;
   bool aero_table = true;
-  double table_lo = 0.8, table_hi = 1.2, table_tolerance = 1e-8;
+  double table_lo = 0.85, table_hi = 1.15, table_tolerance = 1e-6;
   std::int64_t rerun = -1;
   std::size_t verify = 0;
 };
@@ -522,10 +523,11 @@ void run_statistics(AnalysisRun& run) {
       const BladeMatrices nominal = study.structure->assemble(op, BladeModification{});
       setup.table = std::make_unique<statistics::AeroTable>(
           study, nominal, op, blades, s.table_lo * setup.omega0, s.table_hi * setup.omega0,
-          s.table_tolerance);
+          s.table_tolerance, study.threads);
       std::ostringstream o;
-      o << "mistuning_statistics: aero table " << setup.table->pieces() << " pieces, "
-        << setup.table->evaluations() << " evaluations, rough share "
+      o << "mistuning_statistics: aero table " << setup.table->cases() << " cases, "
+        << setup.table->resonances() << " resonances, " << setup.table->pieces() << " pieces, "
+        << setup.table->evaluations() << " evaluations, exact share "
         << setup.table->rough_fraction() << ", error estimate " << setup.table->error_estimate();
       run.progress.report(o.str());
     }
@@ -728,6 +730,8 @@ void run_statistics(AnalysisRun& run) {
     pt.set("nominal_least_stable_mu_bar", std::move(nominal));
     if (setups[k].table) {
       results::Json t = results::Json::object();
+      t.set("cases", setups[k].table->cases());
+      t.set("resonances", setups[k].table->resonances());
       t.set("pieces", setups[k].table->pieces());
       t.set("aero_evaluations", setups[k].table->evaluations());
       t.set("rough_fraction", setups[k].table->rough_fraction());
@@ -752,28 +756,53 @@ void run_statistics(AnalysisRun& run) {
   j.set("statistics", std::move(stats));
 
   if (s.verify > 0) {
-    // The fast path against the exact frequency-iterated solve.
+    // The fast path against the exact frequency-iterated solve, units spread
+    // evenly over patterns and spreads, solved in parallel like the samples.
     const std::size_t n = std::min(s.verify, count);
-    double worst = 0.0;
-    std::size_t worst_unit = 0;
-    for (std::size_t v = 0; v < n; ++v) {
-      const std::size_t u = v * count / n;  // spread evenly over patterns and spreads
+    auto verified_unit = [&](std::size_t v) { return v * count / n; };
+    auto exact_task = [&](std::size_t v) {
+      const std::size_t u = verified_unit(v);
       const Unit unit = unit_of(u, s);
       const OperatingPoint& op = s.points[unit.point];
       const auto r =
           exact_solve(study, op, setups[unit.point].omega0,
                       assemble(study, op, modifications_of(unit, records[u].factors, s, blades)),
                       symmetry_of(unit, s), s.modes);
-      if (r.least_stable < 0 || !records[u].found) continue;
-      const double d = std::abs(r.modes[static_cast<std::size_t>(r.least_stable)].summary.mu_bar -
-                                records[u].mu_bar);
-      if (d >= worst) {
-        worst = d;
+      model::ByteWriter w;
+      w.integer(r.least_stable >= 0);
+      w.real(r.least_stable >= 0 ? r.modes[static_cast<std::size_t>(r.least_stable)].summary.mu_bar
+                                 : 0.0);
+      return w.take();
+    };
+    auto exact_describe = [&](std::size_t v) {
+      return "verification of " + describe(verified_unit(v));
+    };
+    const auto exact = model::distributed_for(n, study.threads, exact_task, exact_describe);
+    double worst = 0.0;
+    std::size_t worst_unit = 0, compared = 0;
+    results::CsvTable check;
+    check.columns = {"unit",        "pattern",      "spread",    "sample",
+                     "mu_bar_fast", "mu_bar_exact", "difference"};
+    for (std::size_t v = 0; v < n; ++v) {
+      const std::size_t u = verified_unit(v);
+      model::ByteReader in(exact[v]);
+      const bool found = in.integer() != 0;
+      const double mu = in.real();
+      if (!found || !records[u].found) continue;
+      ++compared;
+      const double d = records[u].mu_bar - mu;
+      const Unit unit = unit_of(u, s);
+      check.add_row({std::to_string(u), s.patterns[unit.pattern], n2s(s.spreads[unit.spread]),
+                     std::to_string(unit.sample), n2s(records[u].mu_bar), n2s(mu), n2s(d)});
+      if (std::abs(d) >= worst) {
+        worst = std::abs(d);
         worst_unit = u;
       }
     }
+    run.out.write_text("verification.csv", check.to_string());
     results::Json v = results::Json::object();
     v.set("units", static_cast<std::int64_t>(n));
+    v.set("compared", static_cast<std::int64_t>(compared));
     v.set("max_abs_mu_bar_difference", worst);
     v.set("worst_unit", static_cast<std::int64_t>(worst_unit));
     j.set("verification", std::move(v));

@@ -11,150 +11,6 @@
 
 namespace astromic::analyses::statistics {
 
-namespace {
-
-// Chebyshev-Lobatto node k of n on [-1, 1].
-double lobatto(int k, int n) { return std::cos(std::numbers::pi * k / (n - 1)); }
-
-// The N aero matrices flattened into one column (phase-major, blocks column-major).
-Eigen::VectorXcd flatten(const std::vector<Eigen::MatrixXcd>& blocks) {
-  const Eigen::Index per = blocks.front().size();
-  Eigen::VectorXcd out(per * static_cast<Eigen::Index>(blocks.size()));
-  for (std::size_t r = 0; r < blocks.size(); ++r)
-    out.segment(static_cast<Eigen::Index>(r) * per, per) =
-        Eigen::Map<const Eigen::VectorXcd>(blocks[r].data(), per);
-  return out;
-}
-
-// Coefficients c_m of f = sum_m c_m T_m from the values at the n Lobatto
-// nodes (the discrete cosine sum with halved end terms).
-Eigen::MatrixXcd chebyshev_coefficients(const Eigen::MatrixXcd& values) {
-  const int n = static_cast<int>(values.cols());
-  Eigen::MatrixXd transform(n, n);
-  for (int m = 0; m < n; ++m) {
-    for (int k = 0; k < n; ++k) {
-      const double end = (k == 0 || k == n - 1) ? 0.5 : 1.0;
-      transform(k, m) = end * std::cos(std::numbers::pi * m * k / (n - 1)) * 2.0 / (n - 1);
-    }
-    if (m == 0 || m == n - 1) transform.col(m) *= 0.5;
-  }
-  return values * transform.cast<std::complex<double>>();
-}
-
-Eigen::VectorXd chebyshev_row(double x, int n) {
-  Eigen::VectorXd t(n);
-  t(0) = 1.0;
-  if (n > 1) t(1) = x;
-  for (int m = 2; m < n; ++m) t(m) = 2.0 * x * t(m - 1) - t(m - 2);
-  return t;
-}
-
-}  // namespace
-
-AeroTable::AeroTable(const model::Study& study, const BladeMatrices& blade,
-                     const OperatingPoint& op, int blade_count, double omega_lo_rad_s,
-                     double omega_hi_rad_s, double tolerance)
-    : blade_count_(blade_count),
-      dofs_(blade.mass.rows()),
-      lo_(std::min(omega_lo_rad_s, omega_hi_rad_s)),
-      hi_(std::max(omega_lo_rad_s, omega_hi_rad_s)) {
-  if (!study.aero || !(hi_ > lo_)) return;
-  fit(study, blade, op, lo_, hi_, tolerance);
-}
-
-void AeroTable::fit(const model::Study& study, const BladeMatrices& blade, const OperatingPoint& op,
-                    double lo, double hi, double tolerance) {
-  constexpr int kCoarse = 9, kFine = 17;
-  constexpr double kMinWidth = 1e-2;
-  const double mid = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
-  Eigen::MatrixXcd values(static_cast<Eigen::Index>(blade_count_) * dofs_ * dofs_, kFine);
-  for (int k = 0; k < kFine; ++k) {
-    values.col(k) =
-        flatten(study.aero->build(blade, op, blade_count_, mid + half * lobatto(k, kFine)));
-    ++evaluations_;
-  }
-  // The coarse nodes are the even fine ones.
-  Eigen::MatrixXcd coarse(values.rows(), kCoarse);
-  for (int k = 0; k < kCoarse; ++k) coarse.col(k) = values.col(2 * k);
-  const Eigen::MatrixXcd c = chebyshev_coefficients(coarse);
-  const double scale = values.cwiseAbs().maxCoeff();
-  double difference = 0.0;
-  for (int k = 1; k < kFine; k += 2) {
-    const Eigen::VectorXcd interpolated =
-        c * chebyshev_row(lobatto(k, kFine), kCoarse).cast<std::complex<double>>();
-    difference = std::max(difference, (interpolated - values.col(k)).cwiseAbs().maxCoeff());
-  }
-  const double error = scale > 0 ? difference / scale : 0.0;
-  if (error <= tolerance) {
-    pieces_.push_back({lo, hi, true, chebyshev_coefficients(values)});
-    error_ = std::max(error_, error);
-    return;
-  }
-  if (hi - lo < kMinWidth * mid) {
-    pieces_.push_back({lo, hi, false, Eigen::MatrixXcd()});
-    return;
-  }
-  fit(study, blade, op, lo, mid, tolerance);
-  fit(study, blade, op, mid, hi, tolerance);
-}
-
-const AeroTable::Piece* AeroTable::piece_at(double omega) const {
-  if (pieces_.empty() || !(omega >= lo_ && omega <= hi_)) return nullptr;
-  auto it = std::upper_bound(pieces_.begin(), pieces_.end(), omega,
-                             [](double w, const Piece& p) { return w < p.hi; });
-  if (it == pieces_.end()) it = std::prev(pieces_.end());
-  return &*it;
-}
-
-bool AeroTable::contains(double omega) const {
-  const Piece* p = piece_at(omega);
-  return p && p->smooth;
-}
-
-bool AeroTable::smooth_between(double a, double b) const {
-  if (a > b) std::swap(a, b);
-  if (!(a >= lo_ && b <= hi_)) return false;
-  for (const Piece& p : pieces_)
-    if (p.hi >= a && p.lo <= b && !p.smooth) return false;
-  return !pieces_.empty();
-}
-
-double AeroTable::rough_fraction() const {
-  double rough = 0.0;
-  for (const Piece& p : pieces_)
-    if (!p.smooth) rough += p.hi - p.lo;
-  return hi_ > lo_ ? rough / (hi_ - lo_) : 1.0;
-}
-
-void AeroTable::evaluate(double omega_rad_s, std::vector<Eigen::MatrixXcd>& aero,
-                         std::vector<Eigen::MatrixXcd>* derivative) const {
-  const Piece* piece = piece_at(omega_rad_s);
-  if (!piece || !piece->smooth) throw DomainError("internal: aero table has no smooth piece here");
-  const Eigen::MatrixXcd& coefficients = piece->coefficients;
-  const double mid = 0.5 * (piece->lo + piece->hi), half = 0.5 * (piece->hi - piece->lo);
-  const double x = std::clamp((omega_rad_s - mid) / half, -1.0, 1.0);
-  const int n = static_cast<int>(coefficients.cols());
-  const Eigen::VectorXcd flat = coefficients * chebyshev_row(x, n).cast<std::complex<double>>();
-  const Eigen::Index per = dofs_ * dofs_;
-  aero.resize(static_cast<std::size_t>(blade_count_));
-  for (int r = 0; r < blade_count_; ++r)
-    aero[static_cast<std::size_t>(r)] =
-        Eigen::Map<const Eigen::MatrixXcd>(flat.data() + r * per, dofs_, dofs_);
-  if (!derivative) return;
-  // d/dx sum c_m T_m = sum d_m T_m: d_{m-1} = d_{m+1} + 2 m c_m, d_0 halved.
-  Eigen::MatrixXcd d = Eigen::MatrixXcd::Zero(coefficients.rows(), n);
-  for (int m = n - 1; m >= 1; --m) {
-    d.col(m - 1) = 2.0 * m * coefficients.col(m);
-    if (m + 1 < n) d.col(m - 1) += d.col(m + 1);
-  }
-  d.col(0) *= 0.5;
-  const Eigen::VectorXcd slope = d * chebyshev_row(x, n).cast<std::complex<double>>() / half;
-  derivative->resize(static_cast<std::size_t>(blade_count_));
-  for (int r = 0; r < blade_count_; ++r)
-    (*derivative)[static_cast<std::size_t>(r)] =
-        Eigen::Map<const Eigen::MatrixXcd>(slope.data() + r * per, dofs_, dofs_);
-}
-
 double participation_ratio(const std::vector<double>& amplitude) {
   double s2 = 0.0, s4 = 0.0;
   for (double p : amplitude) {
@@ -264,10 +120,10 @@ SampleMode least_stable_mode(const model::Study& study, const OperatingPoint& op
   auto aero_at = [&](double omega, std::vector<Eigen::MatrixXcd>& aero,
                      std::vector<Eigen::MatrixXcd>* slope) {
     if (use_table && table->contains(omega)) {
-      table->evaluate(omega, aero, slope);
+      table->evaluate(omega, aero, slope, &out.exact_aero_evaluations);
       return;
     }
-    ++out.exact_aero_evaluations;
+    out.exact_aero_evaluations += n * static_cast<int>(reference_blade.strips.size());
     aero = study.aero->build(reference_blade, op, n, omega);
     if (slope) {
       // Central difference for the ranking only (exact path).
@@ -311,24 +167,39 @@ SampleMode least_stable_mode(const model::Study& study, const OperatingPoint& op
   const Pencil pencil = wave_pencil(blades, omega0);
   const Eigen::MatrixXcd b0 = with_aero(pencil.mass, problem.aero);
 
-  // First-order prediction of each chosen mode's iterated eigenvalue:
-  // d gamma / d omega = -gamma w^H A' x with left eigenvectors w^H = X^-1 B^-1.
+  // First-order prediction of each chosen mode's iterated eigenvalue. With
+  // left eigenvectors w^H = e_c^T X^-1 B^-1 (X all right eigenvectors,
+  // B = E^-1 M E + A(omega0)), gamma(omega) = gamma0 (1 - w^H (A(omega) -
+  // A(omega0)) x) to first order in the aero change; with the table,
+  // A(omega) itself is used (its change in frequency is far from linear
+  // near an acoustic resonance), without it the slope A'(omega0).
   std::vector<std::complex<double>> slope(chosen.size(), 0.0);
   const Eigen::Index size = static_cast<Eigen::Index>(n) * dof;
-  if (settings.modes.frequency_iteration && static_cast<Eigen::Index>(pairs.size()) == size) {
+  const bool predict =
+      settings.modes.frequency_iteration && static_cast<Eigen::Index>(pairs.size()) == size;
+  Eigen::MatrixXcd left;  // column c: w_c (w_c^H = e_c^T X^-1 B^-1)
+  if (predict) {
     Eigen::MatrixXcd x(size, size);
     for (Eigen::Index j = 0; j < size; ++j)
       x.col(j) = pairs[static_cast<std::size_t>(j)].wave_coordinates;
-    Eigen::MatrixXcd ax(size, static_cast<Eigen::Index>(chosen.size()));
-    for (std::size_t c = 0; c < chosen.size(); ++c) {
-      const Eigen::VectorXcd& v = pairs[chosen[c]].wave_coordinates;
-      for (int r = 0; r < n; ++r)
-        ax.col(c).segment(r * dof, dof) = slope0[r] * v.segment(r * dof, dof);
-    }
-    const Eigen::MatrixXcd z = x.partialPivLu().solve(b0.partialPivLu().solve(ax));
+    Eigen::MatrixXcd unit = Eigen::MatrixXcd::Zero(size, static_cast<Eigen::Index>(chosen.size()));
     for (std::size_t c = 0; c < chosen.size(); ++c)
-      slope[c] = -pairs[chosen[c]].gamma * z(static_cast<Eigen::Index>(chosen[c]), c);
+      unit(static_cast<Eigen::Index>(chosen[c]), static_cast<Eigen::Index>(c)) = 1.0;
+    left = b0.adjoint().partialPivLu().solve(x.adjoint().partialPivLu().solve(unit));
   }
+  // w_c^H A x_c, A block diagonal in the phases.
+  auto modal = [&](std::size_t c, const std::vector<Eigen::MatrixXcd>& a) {
+    const Eigen::VectorXcd& v = pairs[chosen[c]].wave_coordinates;
+    std::complex<double> sum = 0.0;
+    for (int r = 0; r < n; ++r)
+      sum += left.col(static_cast<Eigen::Index>(c))
+                 .segment(r * dof, dof)
+                 .dot(a[static_cast<std::size_t>(r)] * v.segment(r * dof, dof));
+    return sum;
+  };
+  if (predict)
+    for (std::size_t c = 0; c < chosen.size(); ++c)
+      slope[c] = -pairs[chosen[c]].gamma * modal(c, slope0);
   struct Candidate {
     std::size_t pair = 0;
     double omega = 0.0;
@@ -337,21 +208,41 @@ SampleMode least_stable_mode(const model::Study& study, const OperatingPoint& op
     bool rough = false;
   };
   std::vector<Candidate> candidates;
+  std::vector<Eigen::MatrixXcd> change;
   for (std::size_t c = 0; c < chosen.size(); ++c) {
     const std::complex<double> g0 = pairs[chosen[c]].gamma;
+    auto predicted = [&](double omega) -> std::complex<double> {
+      if (use_table && table->contains(omega)) {
+        table->evaluate(omega, change, nullptr, &out.exact_aero_evaluations);
+        for (int r = 0; r < n; ++r)
+          change[static_cast<std::size_t>(r)] -= problem.aero[static_cast<std::size_t>(r)];
+        return g0 * (1.0 - modal(c, change));
+      }
+      return g0 + slope[c] * (omega - omega0);
+    };
     double omega = omega0;
-    if (settings.modes.frequency_iteration) {
-      for (int it = 0; it < 50; ++it) {
-        const double next = frequency_of(g0 + slope[c] * (omega - omega0), omega0);
+    std::complex<double> g = g0;
+    if (predict) {
+      // Secant steps on omega_pred(omega) - omega from omega0.
+      double last = 0.0, last_residual = 0.0;
+      for (int it = 0; it < 12; ++it) {
+        g = predicted(omega);
+        const double next = frequency_of(g, omega0);
         if (!std::isfinite(next)) break;
-        const bool done = std::abs(next - omega) <= 1e-13 * omega0;
-        omega = next;
-        if (done) break;
+        const double residual = next - omega;
+        if (std::abs(residual) <= 1e-10 * omega0) break;
+        double step = next;
+        if (it > 0 && residual != last_residual) {
+          const double secant = omega - residual * (omega - last) / (residual - last_residual);
+          if (std::isfinite(secant) && std::abs(secant - next) < 0.1 * omega0) step = secant;
+        }
+        last = omega;
+        last_residual = residual;
+        omega = step;
       }
     }
-    const std::complex<double> g = g0 + slope[c] * (omega - omega0);
-    // A path through a rough piece (an acoustic resonance) can change
-    // mu_bar far more than the first-order prediction says: always iterated.
+    // A path through a piece the table could not resolve can change
+    // mu_bar far more than the prediction says: always iterated.
     const bool rough = use_table && !table->smooth_between(std::min(omega0, omega) * 0.995,
                                                            std::max(omega0, omega) * 1.005);
     candidates.push_back({chosen[c], omega, g, -root_of_gamma(g).imag(), rough});

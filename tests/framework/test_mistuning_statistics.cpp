@@ -7,6 +7,7 @@
 // results independent of the thread count; one sample rerun on its own).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <regex>
 
@@ -14,6 +15,7 @@
 #include "analyses/cascade_modes.hpp"
 #include "analyses/mistuning_statistics_random.hpp"
 #include "analyses/mistuning_statistics_solver.hpp"
+#include "model/strip_flow.hpp"
 #include "plugins/builtin_plugins.hpp"
 #include "test_support.hpp"
 
@@ -130,35 +132,118 @@ TEST(Statistics, AeroTableReproducesTheAerodynamics) {
   const OperatingPoint op = *study.operating_point;
   const BladeMatrices blade = study.structure->assemble(op, BladeModification{});
   const int n = study.structure->geometry().blade_count;
-  const double omega0 = 1391.1;
-  const st::AeroTable table(study, blade, op, n, 0.97 * omega0, 1.03 * omega0, 1e-4);
-  std::cout << "aero table: " << table.pieces() << " pieces, " << table.evaluations()
-            << " evaluations, rough share " << table.rough_fraction() << ", error estimate "
+  const double omega0 = 1391.1, lo = 0.97 * omega0, hi = 1.03 * omega0;
+  const st::AeroTable table(study, blade, op, n, lo, hi, 1e-6, 2);
+  std::cout << "aero table: " << table.cases() << " cases, " << table.resonances()
+            << " resonances, " << table.pieces() << " pieces, " << table.evaluations()
+            << " evaluations, exact share " << table.rough_fraction() << ", error estimate "
             << table.error_estimate() << "\n";
-  EXPECT_LT(table.rough_fraction(), 0.5);
-  double worst = 0, worst_slope = 0, scale = 0;
-  int checked = 0;
-  for (double ratio = 0.9713; ratio < 1.03; ratio += 0.0041) {
+  EXPECT_LT(table.rough_fraction(), 1e-3);
+  EXPECT_LT(table.error_estimate(), 1e-6);
+
+  // Every acoustic resonance in the range is a breakpoint. Independent of
+  // the plugins: a cascade mode is cut on (resonant) when the interblade
+  // phase is sigma = 2 k (s/c) M (M sin xi +- sqrt(1 - M^2 cos^2 xi)) /
+  // (1 - M^2) mod 2 pi (e.g. Verdon, AGARD-R-779 (1993), the cut-off
+  // condition; both the subsonic and the supersonic theory share it); k
+  // is linear in omega, so the roots in [lo, hi] are counted in closed form.
+  int expected_total = 0;
+  for (std::size_t j = 0; j < blade.strips.size(); ++j) {
+    const StripStation& s = blade.strips[j];
+    const model::StripFlow flow = model::strip_flow(s, op);
+    const model::TheoryChoice theory =
+        model::choose_theory(flow.chordwise_mach, study.aero->rule());
+    ASSERT_FALSE(theory.blended());
+    const double m = theory.mach_used, xi = s.stagger_rad;
+    const double k_per_omega = s.semichord_m / flow.chordwise_velocity_m_s;
+    const double root = std::sqrt(1.0 - m * m * std::cos(xi) * std::cos(xi));
+    for (int r = 0; r < n; ++r) {
+      const double sigma = 2.0 * M_PI * r / n;
+      int expected = 0;
+      std::vector<double> closed_form;
+      for (double sign : {1.0, -1.0}) {
+        // sigma_res = slope * omega.
+        const double slope =
+            2.0 * k_per_omega * s.gap_chord * m * (m * std::sin(xi) + sign * root) / (1.0 - m * m);
+        for (int q = -20; q <= 20; ++q) {
+          const double omega = (sigma + 2.0 * M_PI * q) / slope;
+          if (omega > lo && omega < hi) closed_form.push_back(omega);
+        }
+      }
+      expected = static_cast<int>(closed_form.size());
+      expected_total += expected;
+      const auto& found = table.series(static_cast<int>(j), r).resonances_rad_s;
+      ASSERT_EQ(static_cast<int>(found.size()), expected) << "strip " << j << " phase " << r;
+      std::sort(closed_form.begin(), closed_form.end());
+      for (int i = 0; i < expected; ++i)
+        EXPECT_NEAR(found[i], closed_form[i], 1e-9 * omega0) << "strip " << j << " phase " << r;
+    }
+  }
+  EXPECT_EQ(table.resonances(), expected_total);
+  EXPECT_GT(expected_total, 0) << "the design point has resonances in +-3 %";
+
+  // Blade-row matrices at frequencies between the table's points.
+  double worst = 0, scale = 0;
+  for (double ratio = 0.9713; ratio < 1.03; ratio += 0.0117) {
     const double w = ratio * omega0;
-    if (!table.contains(w)) continue;
-    ++checked;
-    std::vector<Eigen::MatrixXcd> a, da;
-    table.evaluate(w, a, &da);
+    std::vector<Eigen::MatrixXcd> a;
+    table.evaluate(w, a);
     const auto exact = study.aero->build(blade, op, n, w);
-    const double h = 1e-3 * omega0;
-    const auto up = study.aero->build(blade, op, n, w + h),
-               down = study.aero->build(blade, op, n, w - h);
     for (int r = 0; r < n; ++r) {
       scale = std::max(scale, exact[r].cwiseAbs().maxCoeff());
       worst = std::max(worst, (a[r] - exact[r]).cwiseAbs().maxCoeff());
-      worst_slope =
-          std::max(worst_slope, (da[r] * (2 * h) - (up[r] - down[r])).cwiseAbs().maxCoeff());
     }
   }
-  EXPECT_GT(checked, 5);
-  EXPECT_LT(worst / scale, 1e-3);
-  // Central difference error ~ h^2 A''' / 6: loose.
-  EXPECT_LT(worst_slope / scale, 1e-2);
+  EXPECT_LT(worst / scale, 1e-6);
+
+  // At the branch points: each case next to each of its resonances (1e-3,
+  // 1e-4 and 1e-5 relative away, both sides), values and slopes against the
+  // plugin; a Chebyshev series in omega itself cannot follow the square
+  // root there.
+  int near_checked = 0;
+  for (std::size_t j = 0; j < blade.strips.size(); ++j) {
+    const StripStation& s = blade.strips[j];
+    const model::StripFlow flow = model::strip_flow(s, op);
+    const model::TheoryChoice theory =
+        model::choose_theory(flow.chordwise_mach, study.aero->rule());
+    for (int r = 0; r < n; ++r) {
+      const st::CaseSeries& series = table.series(static_cast<int>(j), r);
+      auto exact = [&](double w) {
+        AeroCase c;
+        c.reduced_frequency = w * s.semichord_m / flow.chordwise_velocity_m_s;
+        c.gap_chord = s.gap_chord;
+        c.stagger_rad = s.stagger_rad;
+        c.ibpa_rad = 2.0 * M_PI * r / n;
+        c.pivot = s.pivot;
+        const auto l = study.aero->strip_coefficients(theory, c);
+        return std::array<std::complex<double>, 4>{l.l_hh, l.l_ha, l.l_ah, l.l_aa};
+      };
+      for (double centre : series.resonances_rad_s)
+        for (double offset : {1e-3, 1e-4, 1e-5})
+          for (double side : {-1.0, 1.0}) {
+            const double w = centre * (1.0 + side * offset);
+            if (w <= lo || w >= hi) continue;
+            std::complex<double> v[4], d[4];
+            ASSERT_TRUE(series.evaluate(w, v, d)) << "outside the gap";
+            const auto e = exact(w);
+            double size = 1.0;
+            for (int q = 0; q < 4; ++q) size = std::max(size, std::abs(e[q]));
+            for (int q = 0; q < 4; ++q)
+              EXPECT_LT(std::abs(v[q] - e[q]) / size, 1e-6)
+                  << "strip " << j << " phase " << r << " offset " << side * offset;
+            // Slope: central difference over 1 % of the distance to the resonance.
+            const double h = 1e-2 * offset * centre;
+            const auto up = exact(w + h), down = exact(w - h);
+            for (int q = 0; q < 4; ++q) {
+              const std::complex<double> fd = (up[q] - down[q]) / (2.0 * h);
+              EXPECT_LT(std::abs(d[q] - fd), 1e-3 * std::max(std::abs(fd), size / centre))
+                  << "strip " << j << " phase " << r << " offset " << side * offset;
+            }
+            ++near_checked;
+          }
+    }
+  }
+  EXPECT_GT(near_checked, 10);
 }
 
 TEST(Statistics, FastSampleSolveMatchesExactFrequencyIteration) {

@@ -176,12 +176,25 @@ if bd and bt and bd["boundary"] and bt["boundary"]:
                  "sustained boundary to sustained boundary (tuned kind -> damped kind): %s rad/s" % (
                      ", ".join("M %.2f %+.1f (%s -> %s)" % s for s in shifts) or "none"),
                  verdict(bool(shifts) and min(s[1] for s in shifts) > 0)))
+# Transonic treatment as a modelling choice (issue 19 item 4): the tuned
+# boundary with the blended rule against the switch.
+bb = load("flutter_boundary_tuned_blended")
+if bt and bb and bt["boundary"] and bb["boundary"]:
+    switch = {round(p["axial_mach"], 6): p for p in bt["boundary"]}
+    blend = {round(p["axial_mach"], 6): p for p in bb["boundary"]}
+    common = sorted(set(switch) & set(blend))
+    moves = [blend[m]["rotor_speed_rad_s"] - switch[m]["rotor_speed_rad_s"] for m in common]
+    rows.append(("Tuned boundary: transonic_treatment \"blend\" against \"switch\" (a modelling choice, not the paper's)",
+                 "%s rad/s (blend minus switch; %d of %d blend points are smooth onsets)" % (
+                     ", ".join("M %.2f %+.1f" % (m, d) for m, d in zip(common, moves)) or "no common points",
+                     sum(blend[m]["crossing"] == "onset" for m in common), len(common)),
+                 "moves %.1f to %.1f rad/s" % (min(moves), max(moves)) if moves else "-"))
 for run, label in ((bt, "tuned"), (bm, "alternate mistuned"), (bd, "tuned damped")):
     if run and run["boundary"]:
         early = [p for p in run["boundary"] if p["first_unstable"] < p["rotor_speed_rad_s"] - 1e-9]
         if early:
             rows.append(("Instabilities before the sustained boundary (%s; not the paper's)" % label,
-                         "; ".join("M %.2f: %s at %.1f rad/s (width %.2f)" % (
+                         "; ".join("M %.2f: %s at %.1f rad/s (width %.3g)" % (
                              p["axial_mach"], p["first_unstable_kind"], p["first_unstable"], p["first_unstable_width"])
                                    for p in early), "reported (stability map)"))
 

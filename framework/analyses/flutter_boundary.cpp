@@ -18,6 +18,7 @@
 #include "analyses/analysis.hpp"
 #include "analyses/cascade_modes.hpp"
 #include "analyses/stability_map.hpp"
+#include "model/distributed.hpp"
 #include "model/parallel.hpp"
 #include "model/strip_flow.hpp"
 #include "plots/gnuplot.hpp"
@@ -145,15 +146,25 @@ void run_boundary(AnalysisRun& run) {
   base.max_evaluations = static_cast<int>(p.get_int("max_evaluations"));
   base.tracked_modes = static_cast<int>(p.get_int("vg_modes"));
 
-  // One line per task, in a fixed order; each fills only its own slot.
-  std::vector<LineMap> lines(fixed.size());
-  model::parallel_for(fixed.size(), run.study.threads, [&](std::size_t i) {
-    LineSpec spec = base;
-    spec.fixed = fixed[i];
-    lines[i] = map_line(run.study, spec, settings);
-    run.progress.report("flutter_boundary: line " + std::to_string(i + 1) + "/" +
-                        std::to_string(fixed.size()) + " mapped");
-  });
+  // One line per work unit (threads, MPI ranks), in a fixed order; every
+  // line goes through its byte form, so one process and many give the same
+  // maps.
+  const auto mapped = model::distributed_for(
+      fixed.size(), run.study.threads,
+      [&](std::size_t i) {
+        LineSpec spec = base;
+        spec.fixed = fixed[i];
+        std::string bytes = encode_line_map(map_line(run.study, spec, settings));
+        run.progress.report("flutter_boundary: line " + std::to_string(i + 1) + "/" +
+                            std::to_string(fixed.size()) + " mapped");
+        return bytes;
+      },
+      [&](std::size_t i) {
+        return (over_speed ? "axial Mach " : "rotor speed ") + results::format_number(fixed[i]) +
+               (over_speed ? "" : " rad/s");
+      });
+  std::vector<LineMap> lines;
+  for (const std::string& bytes : mapped) lines.push_back(decode_line_map(bytes));
 
   const auto geometry = run.study.structure->geometry();
   const double sound = run.study.operating_point.value_or(OperatingPoint{}).speed_of_sound_m_s;
@@ -376,15 +387,29 @@ void run_boundary(AnalysisRun& run) {
   if (p.get_bool("stability_map")) {
     const auto speeds = list_or_range(p, "map_rotor_speed_rad_s", "map_rotor_speed");
     const auto machs = list_or_range(p, "map_axial_mach", "map_axial_mach");
-    std::vector<double> values(speeds.size() * machs.size());
-    model::parallel_for(values.size(), run.study.threads, [&](std::size_t c) {
+    auto point_of = [&](std::size_t c) {
       OperatingPoint op = run.study.operating_point.value_or(OperatingPoint{});
       op.rotor_speed_rad_s = speeds[c / machs.size()];
       op.axial_mach = machs[c % machs.size()];
-      const CascadeModesResult r = cascade_modes(run.study, op, settings);
-      if (r.least_stable < 0) throw DomainError("no converged mode of interest on the map grid");
-      values[c] = r.modes[r.least_stable].summary.mu_bar;
-    });
+      return op;
+    };
+    const auto solved = model::distributed_for(
+        speeds.size() * machs.size(), run.study.threads,
+        [&](std::size_t c) {
+          const CascadeModesResult r = cascade_modes(run.study, point_of(c), settings);
+          if (r.least_stable < 0)
+            throw DomainError("no converged mode of interest on the map grid");
+          model::ByteWriter w;
+          w.real(r.modes[r.least_stable].summary.mu_bar);
+          return w.take();
+        },
+        [&](std::size_t c) {
+          const OperatingPoint op = point_of(c);
+          return "map point " + results::format_number(op.rotor_speed_rad_s) +
+                 " rad/s, axial Mach " + results::format_number(op.axial_mach);
+        });
+    std::vector<double> values;
+    for (const std::string& bytes : solved) values.push_back(model::ByteReader(bytes).real());
     std::ostringstream grid;
     results::CsvTable map_csv;
     map_csv.columns = {"rotor_speed_rad_s", "rotor_speed_rpm", "axial_mach", "mu_bar"};

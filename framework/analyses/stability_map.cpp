@@ -9,6 +9,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "model/distributed.hpp"
+#include "model/frequency_iteration.hpp"
 #include "model/strip_flow.hpp"
 
 namespace astromic::analyses {
@@ -267,6 +269,49 @@ MapSample evaluate(const model::Study& study, const LineSpec& spec, double x,
   return s;
 }
 
+// The frequency (rad/s) at x of the least stable mode of interest of phase
+// r (with its partner r + N/2 under alternate mistuning), iterated to its
+// own frequency without the fixed-point scan; 0 when there is none or it
+// does not converge. Only that mode's phases are solved with aerodynamics:
+// a fraction of a map sample's cost, and all a resonance's position needs.
+double phase_mode_frequency(const model::Study& study, const LineSpec& spec, double x, int r,
+                            const CascadeModesSettings& settings) {
+  const OperatingPoint op = point_at(study, spec, x);
+  const model::AssembledCascade cascade = model::assemble_cascade(study, op);
+  const int blades = static_cast<int>(cascade.blades.size());
+  const double omega0 = settings.reference_frequency_rad_s ? *settings.reference_frequency_rad_s
+                                                           : first_torsion_frequency(study, op);
+  std::vector<int> phases = {r};
+  if (cascade.symmetry != MistuningSymmetry::tuned && blades % 2 == 0)
+    phases.push_back((r + blades / 2) % blades);
+  const bool general = cascade.symmetry == MistuningSymmetry::general;
+  CascadeProblem problem;
+  const std::vector<CascadeEigenpair> pairs =
+      model::solve_cascade(study, cascade, op, omega0, omega0, &problem,
+                           general ? nullptr : &phases, nullptr, model::Accuracy::screening);
+  const CascadeEigenpair* best = nullptr;
+  double best_mu = -1e300;
+  for (const CascadeEigenpair& pair : pairs) {
+    const EigenSummary s = summarize(pair, problem, cascade.blades);
+    if (std::find(phases.begin(), phases.end(), s.ibpa_index) == phases.end()) continue;
+    const auto& fam = settings.selection.families;
+    if (std::find(fam.begin(), fam.end(), to_string(s.family)) == fam.end()) continue;
+    if (s.nu_bar < settings.selection.min_frequency_ratio ||
+        s.nu_bar > settings.selection.max_frequency_ratio)
+      continue;
+    if (s.mu_bar > best_mu) {
+      best_mu = s.mu_bar;
+      best = &pair;
+    }
+  }
+  if (!best) return 0.0;
+  model::IterationSettings iteration = settings.iteration;
+  iteration.scan_fixed_points = false;
+  const auto done = model::iterate_frequencies(study, cascade, op, omega0, {*best}, iteration);
+  if (!done.front().converged) return 0.0;
+  return model::mode_frequency_rad_s(done.front().pair, omega0);
+}
+
 std::string span_text(double eta) {
   std::ostringstream os;
   os << std::setprecision(3) << eta;
@@ -425,11 +470,7 @@ LineMap map_line(const model::Study& study, const LineSpec& spec,
   for (Breakpoint& b : resonances) {
     // One correction with the frequency of the phase's own mode, when the
     // samples beside the breakpoint report it.
-    const double h = side(b.x);
-    double own = 0.0;
-    for (double x : {b.x - h, b.x + h})
-      for (const auto& m : sample(x).least_stable)
-        if (phase_of(m, b.phase_index)) own = 2.0 * std::numbers::pi * m.summary.frequency_hz;
+    const double own = phase_mode_frequency(study, spec, b.x, b.phase_index, settings);
     if (own <= 0.0) continue;
     const double reach = 0.02 * std::abs(spec.hi - spec.lo);
     const auto moved = resonance_breakpoints(study, spec, settings, 1.0, b.x - reach, b.x + reach,
@@ -507,11 +548,13 @@ LineMap map_samples(const LineSpec& spec, const std::vector<Breakpoint>& breakpo
   // estimated from samples there, and between such a sample and the next
   // one mu_bar is taken as monotonic (the tail of the resonance on a smooth
   // background), so a same-sign pair there is certain.
-  auto near_resonance = [&](double x) {
-    for (double c : resonant)
-      if (std::abs(x - c) < 4.0 * tolerance_at(spec, c)) return true;
-    return false;
+  auto resonance_near = [&](double x) {  // index into resonant, or -1
+    for (std::size_t i = 0; i < resonant.size(); ++i)
+      if (std::abs(x - resonant[i]) < 4.0 * tolerance_at(spec, resonant[i]))
+        return static_cast<int>(i);
+    return -1;
   };
+  auto near_resonance = [&](double x) { return resonance_near(x) >= 0; };
 
   // 3. Refinement, in passes over the sample pairs in ascending order. A
   // pair narrower than the tolerance is final. A sign change is bracketed by
@@ -576,7 +619,18 @@ LineMap map_samples(const LineSpec& spec, const std::vector<Breakpoint>& breakpo
       double c = -1.0, kink = 0.0;
       if (same_segment(i, i + 1)) {
         c = std::max(curvature(li), curvature(li + 1));
-        if (c < 0.0 && (near_resonance(a) || near_resonance(b))) c = 0.0;
+        // The tail of a resonance decays monotonically onto a smooth
+        // background, so between two stable samples next to resonances the
+        // least stable mu_bar (a maximum of such tails) peaks at an end: a
+        // stable pair there is certain. Between two unstable samples it can
+        // dip below zero where two tails (beside two resonances, or with
+        // different critical modes, i.e. another mode's spike at one end)
+        // meet a stable background: such a pair is bisected.
+        const int ra = resonance_near(a), rb = resonance_near(b);
+        const bool same_mode =
+            samples.at(a).critical.summary.ibpa_index == samples.at(b).critical.summary.ibpa_index;
+        const bool one_tail = same_mode && !(ra >= 0 && rb >= 0 && ra != rb);
+        if (c < 0.0 && (ra >= 0 || rb >= 0) && (fa <= 0.0 || one_tail)) c = 0.0;
       } else if (std::count_if(cuts.begin(), cuts.end(),
                                [&](double x) { return x > a && x < b; }) == 1 &&
                  std::none_of(paired.begin(), paired.end(),
@@ -698,6 +752,132 @@ LineMap map_samples(const LineSpec& spec, const std::vector<Breakpoint>& breakpo
   for (std::size_t n = 0; n < map.intervals.size(); ++n) {
     if (map.first < 0) map.first = static_cast<int>(n);
     if (map.sustained < 0 && map.intervals[n].sustained) map.sustained = static_cast<int>(n);
+  }
+  return map;
+}
+
+namespace {
+
+void put_mode(model::ByteWriter& w, const CascadeMode& m) {
+  const EigenSummary& s = m.summary;
+  w.real(s.gamma.real()).real(s.gamma.imag()).real(s.mu_bar).real(s.nu_bar).real(s.frequency_hz);
+  w.real(s.damping_ratio).integer(s.ibpa_index).real(s.ibpa_deg);
+  w.integer(static_cast<int>(s.family));
+  for (double f : s.family_fraction) w.real(f);
+  w.reals(s.blade_participation);
+  w.integer(m.iterations).integer(m.converged ? 1 : 0).real(m.omega_aero_rad_s);
+  w.integer(m.fixed_points).integer(m.fixed_point_scan ? 1 : 0);
+  w.reals(m.fixed_point_frequencies_rad_s).real(m.structural_frequency_rad_s);
+  w.text(m.iteration_note);
+}
+
+CascadeMode get_mode(model::ByteReader& r) {
+  CascadeMode m;
+  EigenSummary& s = m.summary;
+  const double re = r.real(), im = r.real();
+  s.gamma = {re, im};
+  s.mu_bar = r.real();
+  s.nu_bar = r.real();
+  s.frequency_hz = r.real();
+  s.damping_ratio = r.real();
+  s.ibpa_index = static_cast<int>(r.integer());
+  s.ibpa_deg = r.real();
+  s.family = static_cast<ModeFamily>(r.integer());
+  for (double& f : s.family_fraction) f = r.real();
+  s.blade_participation = r.reals();
+  m.iterations = static_cast<int>(r.integer());
+  m.converged = r.integer() != 0;
+  m.omega_aero_rad_s = r.real();
+  m.fixed_points = static_cast<int>(r.integer());
+  m.fixed_point_scan = r.integer() != 0;
+  m.fixed_point_frequencies_rad_s = r.reals();
+  m.structural_frequency_rad_s = r.real();
+  m.iteration_note = r.text();
+  return m;
+}
+
+}  // namespace
+
+std::string encode_line_map(const LineMap& map) {
+  model::ByteWriter w;
+  w.real(map.fixed).integer(map.sustained).integer(map.first).integer(map.evaluations);
+  w.integer(map.unconverged ? 1 : 0);
+  w.integer(static_cast<std::int64_t>(map.breakpoints.size()));
+  for (const Breakpoint& b : map.breakpoints) {
+    w.integer(b.kind == Breakpoint::Kind::transonic ? 0 : 1).real(b.x).integer(b.strip);
+    w.real(b.span_fraction).real(b.mach_limit).integer(b.phase_index).real(b.ibpa_deg);
+    w.real(b.frequency_hz);
+  }
+  w.integer(static_cast<std::int64_t>(map.samples.size()));
+  for (const MapSample& s : map.samples) {
+    w.real(s.x).real(s.mu_bar);
+    put_mode(w, s.critical);
+    w.integer(static_cast<std::int64_t>(s.least_stable.size()));
+    for (const CascadeMode& m : s.least_stable) put_mode(w, m);
+    w.integer(static_cast<std::int64_t>(s.strip_models.size()));
+    for (const std::string& t : s.strip_models) w.text(t);
+    w.reals(s.strip_span).integer(s.unconverged ? 1 : 0).text(s.unconverged_note);
+  }
+  w.integer(static_cast<std::int64_t>(map.intervals.size()));
+  for (const UnstableInterval& iv : map.intervals) {
+    w.real(iv.start).real(iv.end).real(iv.width).real(iv.peak_mu_bar);
+    put_mode(w, iv.critical);
+    w.real(iv.start_mu_bar);
+    put_mode(w, iv.start_mode);
+    w.text(iv.kind).text(iv.start_kind).text(iv.end_kind).text(iv.entered_from).text(iv.detail);
+    w.integer(iv.sustained ? 1 : 0).integer(iv.unconverged ? 1 : 0);
+  }
+  return w.take();
+}
+
+LineMap decode_line_map(const std::string& bytes) {
+  model::ByteReader r(bytes);
+  LineMap map;
+  map.fixed = r.real();
+  map.sustained = static_cast<int>(r.integer());
+  map.first = static_cast<int>(r.integer());
+  map.evaluations = static_cast<int>(r.integer());
+  map.unconverged = r.integer() != 0;
+  map.breakpoints.resize(static_cast<std::size_t>(r.integer()));
+  for (Breakpoint& b : map.breakpoints) {
+    b.kind = r.integer() == 0 ? Breakpoint::Kind::transonic : Breakpoint::Kind::resonance;
+    b.x = r.real();
+    b.strip = static_cast<int>(r.integer());
+    b.span_fraction = r.real();
+    b.mach_limit = r.real();
+    b.phase_index = static_cast<int>(r.integer());
+    b.ibpa_deg = r.real();
+    b.frequency_hz = r.real();
+  }
+  map.samples.resize(static_cast<std::size_t>(r.integer()));
+  for (MapSample& s : map.samples) {
+    s.x = r.real();
+    s.mu_bar = r.real();
+    s.critical = get_mode(r);
+    s.least_stable.resize(static_cast<std::size_t>(r.integer()));
+    for (CascadeMode& m : s.least_stable) m = get_mode(r);
+    s.strip_models.resize(static_cast<std::size_t>(r.integer()));
+    for (std::string& t : s.strip_models) t = r.text();
+    s.strip_span = r.reals();
+    s.unconverged = r.integer() != 0;
+    s.unconverged_note = r.text();
+  }
+  map.intervals.resize(static_cast<std::size_t>(r.integer()));
+  for (UnstableInterval& iv : map.intervals) {
+    iv.start = r.real();
+    iv.end = r.real();
+    iv.width = r.real();
+    iv.peak_mu_bar = r.real();
+    iv.critical = get_mode(r);
+    iv.start_mu_bar = r.real();
+    iv.start_mode = get_mode(r);
+    iv.kind = r.text();
+    iv.start_kind = r.text();
+    iv.end_kind = r.text();
+    iv.entered_from = r.text();
+    iv.detail = r.text();
+    iv.sustained = r.integer() != 0;
+    iv.unconverged = r.integer() != 0;
   }
   return map;
 }

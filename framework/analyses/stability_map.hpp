@@ -92,6 +92,12 @@ LineMap map_samples(const LineSpec& spec, const std::vector<Breakpoint>& breakpo
                     const std::function<MapSample(double)>& evaluate,
                     std::map<double, MapSample> samples = {}, int evaluations = 0);
 
+/// A line map as bytes and back (model::ByteWriter): what a work unit of
+/// the distributed boundary returns. Eigenvectors are left out (nothing
+/// after the map reads them); everything else round-trips exactly.
+std::string encode_line_map(const LineMap& map);
+LineMap decode_line_map(const std::string& bytes);
+
 /// The breakpoints alone (exposed for tests).
 std::vector<Breakpoint> line_breakpoints(const model::Study& study, const LineSpec& spec,
                                          const CascadeModesSettings& settings);

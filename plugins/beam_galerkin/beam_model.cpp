@@ -1,5 +1,6 @@
 #include "beam_galerkin/beam_model.hpp"
 
+#include <algorithm>
 #include <astromic/errors.hpp>
 #include <cmath>
 #include <numbers>
@@ -102,18 +103,18 @@ void BeamModel::build() {
   const Exponents meA = product_of({{P::m, 1}, {P::eA, 1}});
   const Exponents mkA = product_of({{P::m, 1}, {P::kA, 2}});
 
-  const QuadratureRule rule = gauss_legendre_unit(options_.quadrature_points);
+  // The strips sit at the quadrature_points Gauss points (the paper's 8
+  // stations). The structural integrals use at least 4 points per function
+  // of the largest family: with as many functions as points the rule
+  // aliases the high functions onto the low ones (8 functions at 8 points
+  // gave a spurious 1F of 5 Hz on the paper's blade), and products of two
+  // functions of order j oscillate about 2j times along the span.
+  const int structural_points = std::max(options_.quadrature_points, 4 * std::max({nf, ne, nt}));
+  const QuadratureRule rule = gauss_legendre_unit(structural_points);
+  const QuadratureRule strip_rule = gauss_legendre_unit(options_.quadrature_points);
   Eigen::VectorXd u0(n), u1(n), u2(n), w0(n), w1(n), w2(n), a0(n), a1(n);
-  for (std::size_t k = 0; k < rule.nodes.size(); ++k) {
-    const double eta = rule.nodes[k];
-    const double dr = L * rule.weights[k];
-    const SectionProperties s = sections_.at(eta);
-    const double tension = sections_.tension_per_speed_squared(eta);  // T_c / Omega^2
-    const double sin_xi = std::sin(s.pretwist_rad);
-    const double cos_xi = std::cos(s.pretwist_rad);
-    const double cos_2xi = std::cos(2.0 * s.pretwist_rad);
-
-    // Displacement fields per unit q_i and their r-derivatives (SI).
+  // Displacement fields per unit q_i and their r-derivatives (SI) at eta.
+  auto fields = [&](double eta) {
     u0.setZero();
     u1.setZero();
     u2.setZero();
@@ -139,6 +140,16 @@ void BeamModel::build() {
       a0[nf + ne + j] = f.value;
       a1[nf + ne + j] = f.d1 / L;
     }
+  };
+  for (std::size_t k = 0; k < rule.nodes.size(); ++k) {
+    const double eta = rule.nodes[k];
+    const double dr = L * rule.weights[k];
+    const SectionProperties s = sections_.at(eta);
+    const double tension = sections_.tension_per_speed_squared(eta);  // T_c / Omega^2
+    const double sin_xi = std::sin(s.pretwist_rad);
+    const double cos_xi = std::cos(s.pretwist_rad);
+    const double cos_2xi = std::cos(2.0 * s.pretwist_rad);
+    fields(eta);
     // Curvatures in the principal axes (normal to / along the chord),
     // plunge h (normal to the chord) and chordwise motion g.
     const Eigen::VectorXd kappa_normal = sin_xi * u2 + cos_xi * w2;
@@ -196,7 +207,13 @@ void BeamModel::build() {
     term(Target::family_torsion, mkm1).matrix += dr * mass * km1_sq * square(a0);
     term(Target::family_torsion, mkm2).matrix += dr * mass * km2_sq * square(a0);
     term(Target::family_torsion, me2).matrix += -dr * mass * e * e * square(a0);
-
+  }
+  for (std::size_t k = 0; k < strip_rule.nodes.size(); ++k) {
+    const double eta = strip_rule.nodes[k];
+    const double dr = L * strip_rule.weights[k];
+    const SectionProperties s = sections_.at(eta);
+    fields(eta);
+    const Eigen::VectorXd h0 = std::sin(s.pretwist_rad) * u0 + std::cos(s.pretwist_rad) * w0;
     astromic::StripStation strip;
     strip.span_fraction = eta;
     strip.radius_m = s.radius_m;

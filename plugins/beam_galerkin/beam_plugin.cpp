@@ -79,7 +79,7 @@ std::vector<astromic::ParameterSpec> beam_parameters() {
   specs.push_back(make_spec(
       "quadrature_points", ParameterType::integer, std::int64_t{8}, 2.0, 128.0,
       "Gauss-Legendre points along the span, one aerodynamic strip each (paper: 8, the Table I "
-      "stations); use about 4 x the largest mode count for high mode counts"));
+      "stations); the structural integrals use max(this, 4 x the largest mode count) points"));
   specs.push_back(make_spec("damping.flap", ParameterType::real, 0.0, 0.0, 0.5,
                             "structural damping ratio of the flap DOFs: (1 + 2 i zeta) on K_ii"));
   specs.push_back(make_spec("damping.edge", ParameterType::real, 0.0, 0.0, 0.5,

@@ -58,6 +58,35 @@ TEST(UniformCantilever, BendingAndTorsionFrequenciesMatchClosedForms) {
   for (int k = 0; k < 30; ++k) EXPECT_NEAR(all.frequency_rad_s[k] / blocks[k], 1.0, 1e-10);
 }
 
+TEST(UniformCantilever, LargeBasisOnThePapersEightStripsMatchesClosedForms) {
+  // The paper's 8 strips with up to 10 functions per direction: the
+  // cantilever functions are the exact modes of a uniform beam, so every
+  // frequency must equal the closed form however many functions there are.
+  // (With the 8-point rule also used for the structural integrals, 8
+  // functions aliased into a spurious low mode.)
+  UniformBlade u;
+  u.span_m = 0.8;
+  u.EI_edgewise_N_m2 = 4.0 * u.EI_flatwise_N_m2;
+  const double L4 = std::pow(u.span_m, 4);
+  for (int n : {2, 6, 8, 10}) {
+    const BeamModel model(make_uniform_blade(u), modes(n, n, n, 8));
+    const BladeMatrices matrices = model.assemble(0.0);
+    EXPECT_EQ(matrices.strips.size(), 8u);
+    const Eigen::VectorXd flap = family_block_frequencies(matrices, ModeFamily::flap);
+    const Eigen::VectorXd torsion = family_block_frequencies(matrices, ModeFamily::torsion);
+    const double km_sq = u.km1_m * u.km1_m + u.km2_m * u.km2_m;
+    for (int j = 0; j < n; ++j) {
+      const double p2 = std::pow(cantilever_eigenvalue(j + 1), 2);
+      EXPECT_NEAR(flap[j] * std::sqrt(u.mass_kg_m * L4 / u.EI_edgewise_N_m2) / p2, 1.0, 1e-6)
+          << n << " functions, mode " << j;
+      const double torsion_nd =
+          torsion[j] * std::sqrt(u.mass_kg_m * km_sq * u.span_m * u.span_m / u.GJ_N_m2);
+      EXPECT_NEAR(torsion_nd / ((2 * j + 1) * std::numbers::pi / 2), 1.0, 1e-6)
+          << n << " functions, mode " << j;
+    }
+  }
+}
+
 TEST(UniformCantilever, TwistDoesNotChangeFrequenciesWhenBendingStiffnessesAreEqual) {
   UniformBlade straight;
   straight.hub_radius_m = 0.5;

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Two MPI ranks against one process: results.json and every CSV byte for
-# byte the same (mistuning statistics, Campbell diagram), the manifest
+# byte the same (mistuning statistics, Campbell diagram, flutter boundary), the manifest
 # recording the rank count; a failing work unit fails the whole run with
 # exit 1 naming the unit, and leaves no results folder.
 # Usage: mpi_byte_identical.sh ASTROMIC_CLI SOURCE_DIR WORK_DIR WITH_MPI
@@ -35,6 +35,18 @@ campbell=$src/configs/nasa_fan/campbell.toml
 for f in results.json campbell.csv; do
   cmp campbell_serial/$f campbell_ranks/$f
 done
+
+# Flutter boundary: one Mach line per work unit (two lines, a short speed
+# range around the tuned switch, so the case stays small).
+boundary=$src/configs/nasa_fan/flutter_boundary_tuned.toml
+lines=(--threads 1 --set "flutter_boundary.axial_mach=[0.5, 0.6]"
+       --set flutter_boundary.rotor_speed_min_rad_s=320 --set flutter_boundary.rotor_speed_max_rad_s=370)
+"$cli" run "$boundary" -o boundary_serial "${lines[@]}" > /dev/null
+"${mpirun[@]}" "$cli" run "$boundary" -o boundary_ranks "${lines[@]}" > /dev/null
+for f in results.json boundary.csv unstable_intervals.csv vg.csv; do
+  cmp boundary_serial/$f boundary_ranks/$f
+done
+grep -q '"mpi_ranks": 2' boundary_ranks/manifest.json
 
 # sigma = 50 %: a GJ factor <= 0 (z < -2) in about half the samples (not in 0-3).
 set +e

@@ -96,9 +96,33 @@ TEST(StabilityMap, ResonanceSpikeFoundAndClassifiedAndOnsetBehindIt) {
 }
 
 TEST(StabilityMap, HumpThatTouchesZeroIsNotSustained) {
-  // mu_bar reaches +1e-4 (5 times the sample error mu_bar_floor) over about
-  // 1.3 units at x = 550 (the scan of 6 hits it), 10 before the sustained
-  // onset. Today's search reports its start as the boundary.
+  // The case (mistuned rotor, M_ax 0.55): a hump of mu_bar <= 2e-5
+  // (the sample error mu_bar_floor) a few units of x before the sustained
+  // onset. With the smooth background the hump's top is h + 1e-5 at about
+  // x = 550.2 (h = 0: it just touches zero). Whether such a hump is found
+  // depends on where the samples fall; what must not happen is that it is
+  // called sustained or moves the boundary off the onset, for any scan.
+  // Today's search reports the hump's start as the boundary whenever its
+  // scan brackets it.
+  for (double h : {0.0, 1e-5}) {
+    for (int scan : {6, 20, 80}) {
+      const LineMap map = analyses::map_samples(line(scan), resonance_at_470(), 28,
+                                                [h](double x) { return two_modes(x, h); });
+      ASSERT_GE(map.sustained, 0) << "h " << h << ", scan " << scan;
+      const auto& sustained = map.intervals[static_cast<std::size_t>(map.sustained)];
+      EXPECT_NEAR(sustained.start, kOnset, 1e-3 * kOnset) << "h " << h << ", scan " << scan;
+      EXPECT_EQ(sustained.end_kind, "range_end");
+      for (const auto& iv : map.intervals) {
+        if (iv.start > 540.0 && iv.start < 555.0) {
+          EXPECT_FALSE(iv.sustained) << "h " << h << ", scan " << scan;
+          EXPECT_LT(iv.width, 2.0);
+          EXPECT_LE(iv.peak_mu_bar, h + 1.1e-5);
+        }
+      }
+    }
+  }
+  // A hump reaching +1e-4 (5 times the sample error) over about 1.3 units
+  // is found, as an interval that is not sustained.
   const LineMap map = analyses::map_samples(line(6), resonance_at_470(), 28,
                                             [](double x) { return two_modes(x, 1e-4); });
   ASSERT_EQ(map.intervals.size(), 3u);
@@ -201,12 +225,15 @@ TEST(StabilityMap, UnconvergedBoundaryIsAnErrorOrFlagged) {
   const fs::path dir = fresh_dir("map_unconverged");
   const std::string config =
       std::string(ASTROMIC_SOURCE_DIR) + "/tests/framework/configs/transonic_rule_jump.toml";
-  const auto failed =
-      run_cli("run '" + config + "' -o out --set flutter_boundary.max_iterations=1 --set flutter_boundary.fixed_point_scan=false", dir);
+  const auto failed = run_cli("run '" + config +
+                                  "' -o out --set flutter_boundary.max_iterations=1 --set "
+                                  "flutter_boundary.fixed_point_scan=false",
+                              dir);
   EXPECT_EQ(failed.exit_code, 1) << failed.err;
   EXPECT_FALSE(fs::exists(dir / "out" / "boundary.csv"));
   const auto flagged = run_cli("run '" + config +
-                                   "' -o out2 --set flutter_boundary.max_iterations=1 --set flutter_boundary.fixed_point_scan=false --set "
+                                   "' -o out2 --set flutter_boundary.max_iterations=1 --set "
+                                   "flutter_boundary.fixed_point_scan=false --set "
                                    "flutter_boundary.unconverged_modes=report",
                                dir);
   ASSERT_EQ(flagged.exit_code, 0) << flagged.err;

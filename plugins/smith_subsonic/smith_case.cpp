@@ -252,15 +252,4 @@ Mode make_mode(const CaseData& q, long j) {
   return mode;
 }
 
-cd singular_kernel(const CaseData& q, double delta) {
-  const double log_delta = std::log(std::abs(delta));
-  cd singular = -q.beta / (kTwoPi * delta);
-  double power = 1.0;
-  for (int p = 0; p < q.log_terms; ++p) {
-    singular += q.log_coef[p] * power * log_delta;
-    power *= delta;
-  }
-  return singular;
-}
-
 }  // namespace astromic::smith::internal

@@ -168,8 +168,18 @@ class ModeTable {
   Side nonneg_, neg_;
 };
 
-/// -beta / (2 pi delta) + sum_p log_coef[p] delta^p log|delta|
-cd singular_kernel(const CaseData& q, double delta);
+/// -beta / (2 pi delta) + sum_p log_coef[p] delta^p log|delta| (inline: it
+/// is evaluated per lane of every block).
+inline cd singular_kernel(const CaseData& q, double delta) {
+  const double log_delta = std::log(std::abs(delta));
+  cd singular = -q.beta / (kTwoPi * delta);
+  double power = 1.0;
+  for (int p = 0; p < q.log_terms; ++p) {
+    singular += q.log_coef[p] * power * log_delta;
+    power *= delta;
+  }
+  return singular;
+}
 
 // Samples of the kernel are evaluated kLanes at a time (a block): the modes,
 // their poles and residues are shared, and each lane is one delta

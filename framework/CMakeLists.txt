@@ -19,6 +19,7 @@ add_library(astromic_framework STATIC
   analyses/analysis_catalog.cpp
   analyses/modal.cpp
   analyses/mode_shapes.cpp
+  analyses/mistuning_table.cpp
   analyses/cascade_modes.cpp
   analyses/campbell.cpp
   analyses/stability.cpp

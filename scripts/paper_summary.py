@@ -49,20 +49,23 @@ if tuned:
                  if torsion else "mixed families", verdict(torsion)))
 comparison = load("beam_vs_typical_section")
 if comparison:
-    table = ", ".join("eta %.2f: %.3g" % (s["span_station"], s["rms_distance"]) for s in comparison["sections"])
+    # The analysis' own metric (results.json "metric"): the rms distance over
+    # the beam's unstable phases; the all-phase rms is reported beside it.
+    metric = comparison["metric"]["name"]
+    fmt = lambda v: "%.3g" % v if isinstance(v, (int, float)) else "n/a"
+    table = ", ".join("eta %.2f: %s" % (s["span_station"], fmt(s[metric])) for s in comparison["sections"])
     best = comparison["best_span_station"]
-    # The paper's correlation is about the flutter-relevant (unstable) part of
-    # the locus; report the best station over those phases too.
-    unstable = [s for s in comparison["sections"]
-                if isinstance(s.get("rms_distance_unstable_phases"), (int, float))]
-    best_unstable = min(unstable, key=lambda s: s["rms_distance_unstable_phases"]) if unstable else None
-    text = "all phases: best eta = %.2f (rms %.3g; %s)" % (best, comparison["best_rms_distance"], table)
-    if best_unstable:
-        text += "; unstable phases only: best eta = %.2f (rms %.3g)" % (
-            best_unstable["span_station"], best_unstable["rms_distance_unstable_phases"])
-    holds = best_unstable is not None and 0.6 <= best_unstable["span_station"] <= 0.8
+    text = "%s: best eta = %s (%s; %s)" % (metric, "n/a" if best is None else "%.2f" % best,
+                                          fmt(comparison["best_" + metric]), table)
+    best_all = comparison.get("best_span_station_all_phases")
+    if best_all is not None:
+        text += "; all phases (rms_distance): best eta = %.2f (%s)" % (
+            best_all, fmt(comparison["best_rms_distance_all_phases"]))
+    if comparison.get("unconverged_count"):
+        text += "; %d mode(s) did not converge" % comparison["unconverged_count"]
+    holds = best is not None and 0.6 <= best <= 0.8
     rows.append(("Fig. 4: typical section at about 7/10 span correlates best with the beam",
-                 text, verdict(holds) + ("" if 0.6 <= best <= 0.8 else " (unstable phases only)")))
+                 text, verdict(holds)))
 if mistuned and tuned:
     freqs = sorted(e["frequency_hz"] for e in mistuned["eigenvalues"])
     half = len(freqs) // 2

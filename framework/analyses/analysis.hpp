@@ -3,6 +3,7 @@
 #pragma once
 
 #include <chrono>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,10 +25,12 @@ class Progress {
   bool enabled() const { return enabled_; }
   /// "WHAT: done/total (P %), about T left": the estimate extrapolates the
   /// time since the first step() call of this Progress (done counted from it).
+  /// Safe to call from worker threads.
   void step(const std::string& what, long done, long total) const;
 
  private:
   bool enabled_ = false;
+  mutable std::mutex mutex_;
   mutable std::optional<std::chrono::steady_clock::time_point> first_step_;
   mutable long first_done_ = 0;
 };

@@ -45,6 +45,7 @@ std::string progress_text(double elapsed_s, long done_since_start, long done, lo
 
 void Progress::step(const std::string& what, long done, long total) const {
   if (!enabled_) return;
+  const std::lock_guard<std::mutex> lock(mutex_);
   const auto now = std::chrono::steady_clock::now();
   if (!first_step_) {
     first_step_ = now;

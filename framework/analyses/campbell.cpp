@@ -1,6 +1,7 @@
 // Campbell diagram: in-vacuo natural frequencies of one blade against rotor
 // speed, each mode followed across speeds by eigenvector correlation and
 // labelled by its dominant kinetic-energy family at the first speed.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -31,6 +32,7 @@ void run_campbell(AnalysisRun& run) {
   }
   const int points = static_cast<int>(p.get_int("points"));
   const int wanted = static_cast<int>(p.get_int("modes"));
+  const std::vector<std::string> families = p.get_string_array("families");
   const std::vector<double> engine_orders = p.get_real_array("engine_orders");
 
   OperatingPoint op = run.study.operating_point.value_or(OperatingPoint{});
@@ -76,12 +78,28 @@ void run_campbell(AnalysisRun& run) {
     }
     const Eigen::MatrixXcd shapes = m.shapes.cast<std::complex<double>>();
     if (i == 0) {
-      modes = std::min<int>(wanted, static_cast<int>(m.omega_rad_s.size()));
-      labels = family_labels(m);
-      labels.resize(modes);
+      // The lowest `modes` of the requested families: a family not asked
+      // for (a high 1E) neither appears nor sets the plot's frequency range.
+      const std::vector<std::string> all_labels = family_labels(m);
+      std::vector<Eigen::Index> kept;
+      for (Eigen::Index j = 0; j < m.omega_rad_s.size() && static_cast<int>(kept.size()) < wanted;
+           ++j) {
+        const std::string family = to_string(dominant_family(m.family_fraction[j]));
+        if (std::find(families.begin(), families.end(), family) != families.end())
+          kept.push_back(j);
+      }
+      if (kept.empty()) {
+        throw ParameterError("campbell.families",
+                             "campbell: no in-vacuo mode of the requested families");
+      }
+      modes = static_cast<int>(kept.size());
       frequency.assign(modes, std::vector<double>(points));
-      for (int j = 0; j < modes; ++j) frequency[j][0] = m.omega_rad_s[j];
-      previous = shapes.leftCols(modes);
+      previous.resize(shapes.rows(), modes);
+      for (int k = 0; k < modes; ++k) {
+        labels.push_back(all_labels[kept[k]]);
+        frequency[k][0] = m.omega_rad_s[kept[k]];
+        previous.col(k) = shapes.col(kept[k]);
+      }
       continue;
     }
     // Follow each tracked mode into this speed's modes (all of them, so a
@@ -132,10 +150,11 @@ void run_campbell(AnalysisRun& run) {
   campbell.set("modes", std::move(list));
   campbell.set("engine_orders", results::Json::numbers(engine_orders));
   // Shapes of the tracked modes at the top speed (mode ids as above).
-  campbell.set("mode_shapes", write_spanwise_mode_shapes(
-                                  run, previous, labels, "mode_shapes",
-                                  "Mode shapes at " + std::to_string(std::lround(stop * kRpmPerRadS)) +
-                                      " rev/min: " + run.study.name));
+  campbell.set(
+      "mode_shapes",
+      write_spanwise_mode_shapes(
+          run, previous, labels, "mode_shapes",
+          "Mode shapes at " + std::to_string(std::lround(stop * kRpmPerRadS)) + " rev/min"));
   run.results.set("campbell", std::move(campbell));
   record_convergence(run, {});  // the in-vacuo eigenproblem either succeeds or throws
 
@@ -144,28 +163,29 @@ void run_campbell(AnalysisRun& run) {
     for (double w : f) top_hz = std::max(top_hz, w / (2 * std::numbers::pi));
   }
   std::ostringstream body;
-  const double rpm_max = stop * kRpmPerRadS;
-  body << "set title " << plots::quoted("Campbell diagram: " + run.study.name) << "\n"
-       << "set xlabel 'rotor speed (rev/min)'\nset ylabel 'frequency (Hz)'\n"
-       << "set grid\nset key outside right top\n"
-       << "set xrange [" << start * kRpmPerRadS << ":" << rpm_max << "]\n"
-       << "set yrange [0:" << 1.1 * top_hz << "]\n";
-  for (std::size_t e = 0; e < engine_orders.size(); ++e) {
-    const double eo = engine_orders[e];
-    const double y_end = eo * rpm_max / 60.0;
-    const double x_label = y_end < 1.08 * top_hz ? rpm_max : 1.08 * top_hz * 60.0 / eo;
-    body << "set label " << e + 1 << " " << plots::quoted(results::format_number(eo) + "E")
-         << " at " << x_label << "," << std::min(y_end, 1.08 * top_hz)
-         << " right offset -0.5,0.6 textcolor rgb '#777777'\n";
+  const double rpm_min = start * kRpmPerRadS, rpm_max = stop * kRpmPerRadS;
+  const double y_max = 1.1 * top_hz;
+  std::vector<double> slopes;
+  std::vector<std::string> eo_texts;
+  for (const double eo : engine_orders) {
+    slopes.push_back(eo / 60.0);
+    eo_texts.push_back(plots::label_number(eo) + "E");
   }
+  body << "set title " << plots::study_title("Campbell diagram", run.study) << "\n"
+       << "set xlabel 'rotor speed (rev/min)'\nset ylabel 'frequency (Hz)'\n"
+       << "set grid\nset key outside bottom center horizontal\n"
+       << "set rmargin 7\nset tmargin 5\nset bmargin 5.5\n"  // engine-order labels outside
+       << "set xrange [" << rpm_min << ":" << rpm_max << "]\n"
+       << "set yrange [0:" << y_max << "]\n"
+       << plots::line_label_commands(
+              plots::place_line_labels(slopes, eo_texts, rpm_min, rpm_max, y_max), 1);
   body << "plot ";
+  for (std::size_t e = 0; e < engine_orders.size(); ++e) {
+    body << engine_orders[e] << "*x/60.0 with lines dt 2 lc rgb '#aaaaaa' notitle, ";
+  }
   for (int j = 0; j < modes; ++j) {
     body << "'campbell.dat' using 1:" << j + 2 << " with linespoints lw 2 pt 7 ps 0.5 title "
-         << plots::quoted(labels[j]) << ", ";
-  }
-  for (std::size_t e = 0; e < engine_orders.size(); ++e) {
-    body << engine_orders[e] << "*x/60.0 with lines dt 2 lc rgb '#999999' notitle"
-         << (e + 1 < engine_orders.size() ? ", " : "");
+         << plots::quoted(labels[j]) << (j + 1 < modes ? ", " : "");
   }
   body << "\n";
   const auto plot = plots::render(run.out.path(""), "campbell", body.str());
@@ -188,6 +208,17 @@ void check_campbell(model::SectionCheck& check) {
       end[i] = p.get_real(rpm) / kRpmPerRadS;
     } else if (p.has(rad_s)) {
       end[i] = p.get_real(rad_s);
+    }
+  }
+  if (check.has("families")) {
+    const std::vector<std::string> known = {"flap", "edge", "torsion"};
+    const auto& families = p.get_string_array("families");
+    if (families.empty()) check.error("families", "no mode family: give flap, edge or torsion");
+    for (const auto& f : families) {
+      if (std::find(known.begin(), known.end(), f) != known.end()) continue;
+      const std::string hint = config::did_you_mean(f, known);
+      check.error("families", "family '" + f + "' is not one of flap, edge, torsion" +
+                                  (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
     }
   }
   if (end[0] && end[1] && !(*end[1] > *end[0])) {
@@ -254,7 +285,16 @@ AnalysisEntry campbell_analysis() {
        1.0,
        100.0,
        {},
-       "number of modes reported (lowest at the first speed)"},
+       "number of modes reported (lowest of `families` at the first speed)"},
+      {"families",
+       ParameterType::string_array,
+       "",
+       ParameterValue{std::vector<std::string>{"flap", "edge", "torsion"}},
+       {},
+       {},
+       {},
+       "mode families reported and plotted (dominant kinetic energy at the first speed): flap, "
+       "edge, torsion"},
       {"engine_orders",
        ParameterType::real_array,
        "1",

@@ -90,11 +90,12 @@ void plot_line(AnalysisRun& run, const LineMap& line, std::size_t index, bool ov
   run.out.write_text(stem + "_least_stable.dat", envelope.str());
   std::ostringstream body;
   std::ostringstream fixed;
-  fixed << (over_speed ? "axial Mach " : "rotor speed ") << line.fixed
+  fixed << (over_speed ? "axial Mach " : "rotor speed ") << plots::label_number(line.fixed)
         << (over_speed ? "" : " rad/s");
   const std::string xlabel = over_speed ? "rotor speed (rev/min)" : "axial Mach number";
   body << "set multiplot layout 2,1 title "
-       << plots::quoted("V-g / V-f: " + run.study.name + ", " + fixed.str() + " (shaded: mu > 0)")
+       << plots::study_title("V-g / V-f at " + fixed.str() + " (shaded: {/Symbol m} > 0)",
+                             run.study)
        << "\nset grid\nset key outside right top\n";
   int object = 1;
   for (const auto& iv : line.intervals) {
@@ -107,6 +108,11 @@ void plot_line(AnalysisRun& run, const LineMap& line, std::size_t index, bool ov
          << csv_number(b + pad) << ", graph 1 back fc rgb '"
          << (iv.sustained ? "#f4a582" : "#fddbc7") << "' fs solid 0.6 noborder\n";
   }
+  std::vector<plots::PointMark> marks;  // where a strip's model switches or a resonance lies
+  for (const auto& b : line.breakpoints)
+    marks.push_back({over_speed ? b.x * kRpmPerRadS : b.x,
+                     b.kind == Breakpoint::Kind::transonic ? "switch" : "resonance"});
+  body << plots::vertical_marks(marks, 100);
   body << "set xlabel " << plots::quoted(xlabel) << "\nset ylabel '{/Symbol m} (> 0: flutter)'\n"
        << "plot 'vg_line" << index + 1
        << "_least_stable.dat' using 1:2 with lines lw 3 lc rgb 'black' title 'least stable'";
@@ -147,12 +153,13 @@ void run_boundary(AnalysisRun& run) {
 
   // One line per task, in a fixed order; each fills only its own slot.
   std::vector<LineMap> lines(fixed.size());
+  std::atomic<long> lines_done{0};
   model::parallel_for(fixed.size(), run.study.threads, [&](std::size_t i) {
     LineSpec spec = base;
     spec.fixed = fixed[i];
     lines[i] = map_line(run.study, spec, settings);
-    run.progress.report("flutter_boundary: line " + std::to_string(i + 1) + "/" +
-                        std::to_string(fixed.size()) + " mapped");
+    run.progress.step("flutter_boundary: lines mapped", ++lines_done,
+                      static_cast<long>(fixed.size()));
   });
 
   const auto geometry = run.study.structure->geometry();
@@ -190,7 +197,8 @@ void run_boundary(AnalysisRun& run) {
   results::Json changes = results::Json::array();
   results::Json maps = results::Json::array();
   std::ostringstream data, switches, shaded;
-  data << "# rotor_speed_rpm axial_mach tip_relative_mach (sustained boundary)\n";
+  data << "# rotor_speed_rpm axial_mach tip_relative_mach crossing (sustained boundary)\n";
+  std::vector<std::string> crossing_kinds;
   switches << "# rotor_speed_rpm axial_mach: boundary points set by a transonic-rule switch\n";
   shaded << "# x_centre y dx dy sustained: unstable intervals (rpm and axial Mach)\n";
   std::string previous_mode;
@@ -331,7 +339,8 @@ void run_boundary(AnalysisRun& run) {
     }
     previous_mode = mode.str();
     data << csv_number(speed * kRpmPerRadS) << " " << csv_number(mach) << " "
-         << csv_number(tip_mach) << "\n";
+         << csv_number(tip_mach) << " " << iv.kind << "\n";
+    crossing_kinds.push_back(iv.kind);
   }
   run.out.write_text("boundary.csv", csv.to_string());
   run.out.write_text("unstable_intervals.csv", intervals_csv.to_string());
@@ -347,7 +356,7 @@ void run_boundary(AnalysisRun& run) {
   run.results.set("stability_lines", std::move(maps));
 
   std::ostringstream body;
-  body << "set title " << plots::quoted("Flutter boundary: " + run.study.name) << "\n"
+  body << "set title " << plots::study_title("Flutter boundary", run.study) << "\n"
        << "set xlabel 'rotor speed (rev/min)'\nset ylabel 'axial Mach number at flutter'\n"
        << "set grid\nset key below\nset offsets graph 0.05, graph 0.05, graph 0.08, graph "
           "0.08\n";
@@ -367,9 +376,11 @@ void run_boundary(AnalysisRun& run) {
          "boxxyerror fs solid 0.6 noborder lc rgb variable title 'unstable (mu > 0; pale: narrower "
          "than the sustained width)', "
       << "'boundary.dat' using 1:2 with linespoints lw 2 pt 7 lc rgb '#1f77b4' title "
-         "'sustained boundary', 'switch_points.dat' using 1:2 with points pt 6 ps 2.5 lw 2 lc "
-         "rgb 'black' title 'set by a transonic-rule switch'"
-      << extra << "\n";
+         "'sustained boundary'";
+  if (const std::string marks = plots::kind_marks("boundary.dat", crossing_kinds, 1, 2, 4);
+      !marks.empty())
+    body << ", " << marks;
+  body << extra << "\n";
   const auto plot = plots::render(run.out.path(""), "boundary", body.str());
   if (!plot.rendered) run.progress.report(plot.message);
 
@@ -377,6 +388,7 @@ void run_boundary(AnalysisRun& run) {
     const auto speeds = list_or_range(p, "map_rotor_speed_rad_s", "map_rotor_speed");
     const auto machs = list_or_range(p, "map_axial_mach", "map_axial_mach");
     std::vector<double> values(speeds.size() * machs.size());
+    std::atomic<long> cells_done{0};
     model::parallel_for(values.size(), run.study.threads, [&](std::size_t c) {
       OperatingPoint op = run.study.operating_point.value_or(OperatingPoint{});
       op.rotor_speed_rad_s = speeds[c / machs.size()];
@@ -384,6 +396,8 @@ void run_boundary(AnalysisRun& run) {
       const CascadeModesResult r = cascade_modes(run.study, op, settings);
       if (r.least_stable < 0) throw DomainError("no converged mode of interest on the map grid");
       values[c] = r.modes[r.least_stable].summary.mu_bar;
+      run.progress.step("flutter_boundary: stability map", ++cells_done,
+                        static_cast<long>(values.size()));
     });
     std::ostringstream grid;
     results::CsvTable map_csv;
@@ -403,7 +417,7 @@ void run_boundary(AnalysisRun& run) {
     run.out.write_text("stability_map.csv", map_csv.to_string());
     std::ostringstream map_body;
     map_body
-        << "set title " << plots::quoted("Least stable mu (> 0 unstable): " + run.study.name)
+        << "set title " << plots::study_title("Least stable {/Symbol m} (> 0 unstable)", run.study)
         << "\n"
         << "set xlabel 'rotor speed (rev/min)'\nset ylabel 'axial Mach number'\n"
         << "set view map\nset pm3d at b interpolate 4,4\nset palette defined (-1 '#2166ac', 0 "

@@ -636,7 +636,7 @@ void run_mistuning_design(AnalysisRun& run) {
 
   run.out.write_text("margin_vs_delta_max.dat", curve.str());
   std::ostringstream body;
-  body << "set title " << plots::quoted("least stable mode against mistuning size: " + study.name)
+  body << "set title " << plots::study_title("least stable mode against mistuning size", study)
        << "\nset xlabel 'delta_{max} (relative change of " << parameter.label() << ")'\n"
        << "set ylabel 'worst {/Symbol m} (> 0: flutter)'\nset grid\nset key outside right top\n"
        << "plot 'margin_vs_delta_max.dat' using 1:2 with linespoints pt 7 title 'optimum "

@@ -5,6 +5,7 @@
 // after frequency iteration, per spread the probability of flutter with
 // its Wilson interval and the percentiles of mu_bar.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -437,8 +438,9 @@ void write_plots(AnalysisRun& run, const Settings& s, const std::vector<SampleRe
   };
   std::ostringstream body;
   body << "set title "
-       << plots::quoted("Probability of flutter, " + run.study.name + " (" +
-                        std::to_string(s.samples) + " samples per point)")
+       << plots::study_title(
+              "Probability of flutter (" + std::to_string(s.samples) + " samples per point)",
+              run.study)
        << "\nset xlabel 'random spread (" << statistics::to_string(s.law.distribution)
        << "), % of nominal'\nset ylabel 'P(flutter) (band: 95 % Wilson interval)'\n"
        << "set yrange [-0.02:1.02]\nset grid\nset key outside right top\n"
@@ -483,7 +485,7 @@ void write_plots(AnalysisRun& run, const Settings& s, const std::vector<SampleRe
   run.out.write_text("mu_samples.dat", points.str());
   run.out.write_text("mu_percentiles.dat", bars.str());
   std::ostringstream dist;
-  dist << "set title " << plots::quoted("Least stable mu_bar per sample, " + run.study.name)
+  dist << "set title " << plots::study_title("Least stable mu_bar per sample", run.study)
        << "\nset xlabel 'random spread, % of nominal'\n"
        << "set ylabel 'least stable {/Symbol m} (> 0: flutter); bars: 5/50/95 %'\n"
        << "set grid\nset key outside right top\nset xzeroaxis lw 2 lc rgb '#444444'\nplot ";
@@ -562,6 +564,9 @@ void run_statistics(AnalysisRun& run) {
   const std::size_t count = unit_count(s);
   run.progress.report("mistuning_statistics: " + std::to_string(count) + " samples");
   const auto started = std::chrono::steady_clock::now();
+  // Progress over this process's block of the units (all of them without MPI).
+  std::atomic<long> samples_done{0};
+  const long share = static_cast<long>((count + model::world_size() - 1) / model::world_size());
   auto task = [&](std::size_t u) {
     const Unit unit = unit_of(u, s);
     const OperatingPoint& op = s.points[unit.point];
@@ -581,6 +586,7 @@ void run_statistics(AnalysisRun& run) {
     r.family = mode.found ? to_string(mode.summary.family) : "";
     r.modes_iterated = mode.modes_iterated;
     r.exact_aero = mode.exact_aero_evaluations;
+    run.progress.step("mistuning_statistics: samples", ++samples_done, share);
     return encode(r);
   };
   auto describe = [&](std::size_t u) {

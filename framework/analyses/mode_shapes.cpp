@@ -96,7 +96,7 @@ results::Json write_spanwise_mode_shapes(AnalysisRun& run, const Eigen::MatrixXc
   const std::size_t rows = (modes + columns - 1) / columns;
   std::ostringstream body;
   body << "set multiplot layout " << rows << "," << columns << " title "
-       << plots::quoted(title + " (peak displacement 1; real part)") << "\n"
+       << plots::study_title(title + " (peak displacement 1 m; real part)", run.study) << "\n"
        << "set xlabel 'span fraction (r - R_H)/L'\nset grid\nset xrange [0:1]\n"
        << "set yrange [-1.1:1.1]\nset key bottom left font ',9'\n";
   for (std::size_t k = 0; k < modes; ++k) {
@@ -180,7 +180,7 @@ results::Json write_blade_participation(AnalysisRun& run, const BladeParticipati
   run.out.write_text(stem + ".csv", csv.to_string());
   run.out.write_text(stem + ".dat", data.str());
   std::ostringstream body;
-  body << "set multiplot layout 1,2 title " << plots::quoted(title) << "\n"
+  body << "set multiplot layout 1,2 title " << plots::study_title(title, run.study) << "\n"
        << "set title 'amplitude (most active blade = 1)'\n"
        << "set xlabel 'blade (numbered from 1)'\nset yrange [0:1.1]\n"
        << "set xrange [0:" << p.amplitude.size() + 1 << "]\n"
@@ -218,10 +218,8 @@ void write_cascade_mode_shapes(AnalysisRun& run, const CascadeModesResult& r) {
         std::max_element(p.amplitude.begin(), p.amplitude.end()) - p.amplitude.begin());
     q.col(static_cast<Eigen::Index>(k)) =
         m.blade_coordinates.segment(static_cast<Eigen::Index>(active) * n, n);
-    std::ostringstream label;
-    label.precision(4);
-    label << m.frequency_hz << " Hz, IBPA " << m.ibpa_deg << " deg, blade " << active + 1;
-    labels.push_back(label.str());
+    labels.push_back(plots::label_number(m.frequency_hz) + " Hz, IBPA " +
+                     plots::label_number(m.ibpa_deg) + " deg, blade " + std::to_string(active + 1));
     for (std::size_t b = 0; b < p.amplitude.size(); ++b) {
       csv.add_row({std::to_string(k + 1), results::format_number(m.frequency_hz),
                    results::format_number(m.ibpa_deg), std::to_string(b + 1),
@@ -229,18 +227,17 @@ void write_cascade_mode_shapes(AnalysisRun& run, const CascadeModesResult& r) {
     }
   }
   run.out.write_text("blade_modes.csv", csv.to_string());
-  run.results.set("mode_shapes",
-                  write_spanwise_mode_shapes(run, q, labels, "mode_shapes",
-                                             "Spanwise mode shapes: " + run.study.name));
+  run.results.set("mode_shapes", write_spanwise_mode_shapes(run, q, labels, "mode_shapes",
+                                                            "Spanwise mode shapes"));
   if (r.least_stable >= 0) {
     const EigenSummary& m = r.modes[static_cast<std::size_t>(r.least_stable)].summary;
-    std::ostringstream title;
-    title.precision(4);
-    title << "Blade participation, least stable mode " << r.least_stable + 1 << ": "
-          << m.frequency_hz << " Hz, IBPA " << m.ibpa_deg << " deg";
+    const std::string title = "Blade participation, least stable mode " +
+                              std::to_string(r.least_stable + 1) + ": " +
+                              plots::label_number(m.frequency_hz) + " Hz, IBPA " +
+                              plots::label_number(m.ibpa_deg) + " deg";
     results::Json entry =
         write_blade_participation(run, blade_participation(m.blade_coordinates, r.problem.mass),
-                                  "blade_participation", title.str());
+                                  "blade_participation", title);
     entry.set("mode", r.least_stable + 1);
     entry.set("all_modes_file", "blade_modes.csv");
     run.results.set("blade_participation", std::move(entry));

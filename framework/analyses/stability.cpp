@@ -6,6 +6,7 @@
 
 #include "analyses/analysis.hpp"
 #include "analyses/cascade_modes.hpp"
+#include "analyses/mistuning_table.hpp"
 #include "analyses/mode_shapes.hpp"
 #include "model/strip_flow.hpp"
 #include "plots/gnuplot.hpp"
@@ -25,17 +26,18 @@ void write_root_locus(AnalysisRun& run, const CascadeModesResult& r) {
   }
   run.out.write_text("root_locus.dat", data.str());
   std::ostringstream body;
-  body << "set title " << plots::quoted("Eigenvalues i sqrt(gamma) = mu + i nu: " + run.study.name)
+  body << "set title "
+       << plots::study_title("Eigenvalues i sqrt({/Symbol g}) = {/Symbol m} + i {/Symbol n}",
+                             run.study)
        << "\nset xlabel 'real part {/Symbol m} (> 0: flutter)'\n"
        << "set ylabel 'imaginary part {/Symbol n} = {/Symbol w}/{/Symbol w}_0 ({/Symbol w}_0 = "
-       << results::format_number(r.omega0_rad_s) << " rad/s)'\n"
-       << "set grid\nset key outside right top\nset cblabel 'interblade phase angle (deg)'\n"
+       << plots::label_number(r.omega0_rad_s, 5) << " rad/s)'\n"
+       << "set grid\nset cblabel 'interblade phase angle (deg) of the modes of interest'\n"
        << "set cbrange [0:360]\nset palette defined (0 '#1f77b4', 90 '#2ca02c', 180 '#ffbf00', "
           "270 '#d62728', 360 '#1f77b4')\n"
        << "set xrange [*<0:0<*]\n"
        << "set arrow from 0, graph 0 to 0, graph 1 nohead lw 2 lc rgb '#444444'\n"
-       << "plot 'root_locus.dat' using 1:2:3 with points pt 7 ps 1.3 palette title 'modes of "
-          "interest'\n";
+       << "plot 'root_locus.dat' using 1:2:3 with points pt 7 ps 1.3 palette notitle\n";
   const auto plot = plots::render(run.out.path(""), "root_locus", body.str());
   if (!plot.rendered) run.progress.report(plot.message);
 }
@@ -49,12 +51,12 @@ void write_participation(AnalysisRun& run, const CascadeModesResult& r) {
     data << b + 1 << " " << results::format_number(m.summary.blade_participation[b]) << "\n";
   }
   run.out.write_text("participation.dat", data.str());
-  std::ostringstream title;
-  title.precision(4);
-  title << "Blade participation, least stable mode: " << m.summary.frequency_hz << " Hz, IBPA "
-        << m.summary.ibpa_deg << " deg, mu = " << m.summary.mu_bar;
+  const std::string title =
+      "Blade participation, least stable mode: " + plots::label_number(m.summary.frequency_hz) +
+      " Hz, IBPA " + plots::label_number(m.summary.ibpa_deg) +
+      " deg, {/Symbol m} = " + plots::label_number(m.summary.mu_bar, 3);
   std::ostringstream body;
-  body << "set title " << plots::quoted(title.str()) << "\n"
+  body << "set title " << plots::study_title(title, run.study) << "\n"
        << "set xlabel 'blade (numbered from 1)'\nset ylabel 'amplitude (max = 1)'\n"
        << "set yrange [0:1.1]\nset xrange [0:" << m.summary.blade_participation.size() + 1 << "]\n"
        << "set style fill solid 0.8\nset boxwidth 0.7\nset grid y\n"
@@ -65,8 +67,13 @@ void write_participation(AnalysisRun& run, const CascadeModesResult& r) {
 
 void run_stability(AnalysisRun& run) {
   const OperatingPoint op = *run.study.operating_point;
-  const CascadeModesSettings settings = read_mode_settings(run.study.analysis_parameters);
+  CascadeModesSettings settings = read_mode_settings(run.study.analysis_parameters);
   run.progress.report("stability: solving the cascade eigenproblem");
+  // The frequency iteration is most of the run: one step per mode iterated.
+  settings.iteration.mode_done = [&run](std::size_t done, std::size_t total) {
+    run.progress.step("stability: frequency iteration, modes", static_cast<long>(done),
+                      static_cast<long>(total));
+  };
   const CascadeModesResult r = cascade_modes(run.study, op, settings);
 
   run.out.write_text("eigenvalues.csv", eigenvalues_csv(r).to_string());
@@ -81,6 +88,7 @@ void run_stability(AnalysisRun& run) {
   results.set("reference_frequency_rad_s", r.omega0_rad_s);
   results.set("blade_count", geometry.blade_count);
   results.set("mistuning_symmetry", to_string(r.cascade.symmetry));
+  results.set("mistuning", write_mistuning_table(run));
   results.set("strips", strips_json(r.strips));
   results.set("eigenvalues", eigenvalues_json(r));
   const std::vector<std::string> unconverged = unconverged_modes(r);

@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <sstream>
 
@@ -326,22 +327,45 @@ int command_coefficients(const std::vector<std::string>& args, const std::string
     for (std::size_t i = 0; i < count; ++i) list.push(case_json(i));
     doc.set("cases", std::move(list));
     writer.write_text("results.json", doc.dump() + "\n");
-    std::ostringstream title;
-    title << record->descriptor.name << ": ";
+    // Readable names for the inputs (axis label, title) and for the four
+    // coefficients (docs/theory/aero-conventions.md: L = -pi rho b^3 omega^2
+    // [l_hh h/b + l_ha alpha], M = pi rho b^4 omega^2 [l_ah h/b + l_aa alpha]).
+    const std::map<std::string, std::pair<std::string, std::string>> input_names = {
+        {"mach", {"Mach number M", "M"}},
+        {"reduced_frequency", {"reduced frequency k = {/Symbol w}b/V", "k"}},
+        {"gap_chord", {"gap/chord s/c", "s/c"}},
+        {"stagger_deg", {"stagger angle (deg)", "stagger"}},
+        {"ibpa_deg", {"interblade phase angle {/Symbol s} (deg)", "{/Symbol s}"}},
+        {"pivot", {"pivot a (semichords aft of mid-chord)", "a"}}};
+    std::string fixed_inputs;
     for (std::size_t k = 0; k < inputs.size(); ++k) {
-      if (&inputs[k] != sweep) title << inputs[k].column << " = " << inputs[k].values[0] << "  ";
+      if (&inputs[k] == sweep) continue;
+      const auto name = input_names.find(inputs[k].column);
+      fixed_inputs +=
+          (fixed_inputs.empty() ? "" : ", ") +
+          (name == input_names.end() ? std::string(inputs[k].column) : name->second.second) +
+          " = " + plots::label_number(inputs[k].values[0]) +
+          (std::string(inputs[k].column) == "stagger_deg" ? " deg" : "");
     }
+    const auto swept = input_names.find(sweep->column);
+    const std::string xlabel =
+        swept == input_names.end() ? std::string(sweep->column) : swept->second.first;
+    const std::string title = "Aerodynamic coefficients of " + record->descriptor.name + " " +
+                              record->descriptor.version + " against " + xlabel;
     std::ostringstream body;
-    body << "set multiplot layout 2,2 title " << plots::quoted(title.str()) << "\n"
-         << "set grid\nset key bottom right font ',10'\nset xlabel " << plots::quoted(sweep->column)
-         << "\n"
-         << "set xrange [" << sweep->values.front() << ":" << sweep->values.back() << "]\n";
-    const char* names[] = {"l_{hh}", "l_{h{/Symbol a}}", "l_{{/Symbol a}h}", "l_{{/Symbol aa}}"};
+    body << "set multiplot layout 2,2 title " << plots::quoted(title) << ".\"\\n\"."
+         << plots::quoted(fixed_inputs + "; solid: real part, dashed: imaginary part") << "\n"
+         << "set grid\nunset key\nset xlabel " << plots::quoted(xlabel) << "\n"
+         << "set xrange [" << sweep->values.front() << ":" << sweep->values.back() << "]\n"
+         << "set xzeroaxis lt -1 lw 1\n";
+    const char* names[] = {"l_{hh}: lift due to plunge", "l_{h{/Symbol a}}: lift due to pitch",
+                           "l_{{/Symbol a}h}: moment due to plunge",
+                           "l_{{/Symbol aa}}: moment due to pitch"};
     for (int k = 0; k < 4; ++k) {
       body << "set title " << plots::quoted(names[k]) << "\n"
            << "plot 'coefficients.dat' using 1:" << 2 + 2 * k
-           << " with lines lw 2 title 'real', '' using 1:" << 3 + 2 * k
-           << " with lines lw 2 dt 2 title 'imaginary'\n";
+           << " with lines lw 2 lc rgb '#1f77b4' title 'real', '' using 1:" << 3 + 2 * k
+           << " with lines lw 2 dt 2 lc rgb '#d62728' title 'imaginary'\n";
     }
     body << "unset multiplot\n";
     const plots::PlotResult plot = plots::render(writer.path(""), "coefficients", body.str());

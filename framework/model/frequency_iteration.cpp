@@ -417,9 +417,11 @@ std::vector<IteratedMode> iterate_frequencies(const Study& study, const Assemble
     throw std::invalid_argument("iterate_frequencies: one strip mask per mode expected");
   static const std::vector<char> all_strips;
   std::vector<IteratedMode> out(start.size());
+  std::atomic<std::size_t> done{0};
   parallel_for(start.size(), study.threads, [&](std::size_t i) {
     out[i] = iterate_one(study, cascade, op, omega0_rad_s, start[i], settings,
                          live_strips ? (*live_strips)[i] : all_strips);
+    if (settings.mode_done) settings.mode_done(++done, start.size());
   });
   return out;
 }

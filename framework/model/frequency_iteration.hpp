@@ -11,6 +11,7 @@
 // the mode's structural frequency is reported (docs/theory/assembly.md).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,9 @@ struct IterationSettings {
   double resonance_reach_rad = 0.05;
   double scan_widening = 0.005;
   double scan_window_failed = 0.1;
+  /// Called after each mode of an iterate_frequencies call (done, of
+  /// total), from the worker thread that finished it: progress reports.
+  std::function<void(std::size_t done, std::size_t total)> mode_done;
 };
 
 struct IteratedMode {

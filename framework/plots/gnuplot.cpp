@@ -210,14 +210,16 @@ std::string vertical_marks(const std::vector<PointMark>& marks, int first_tag) {
     if (near) continue;
     drawn.push_back(m);
     const bool resonance = m.kind == "resonance";
-    const char* colour = resonance ? "#9467bd" : "#333333";
     out << "set arrow " << tag << " from " << m.x << ", graph 0 to " << m.x
-        << ", graph 1 nohead dt 3 lw 1.5 lc rgb '" << colour << "' front\n"
-        << "set label " << tag << " " << quoted(resonance ? "res." : "switch") << " at " << m.x
-        << ", graph 1 rotate by 90 right offset -0.4,-0.3 font ',8' textcolor rgb '" << colour
-        << "' front\n";
+        << ", graph 1 nohead dt 3 lw 1.2 lc rgb '" << (resonance ? "#9467bd" : "#555555")
+        << "' back\n";
     ++tag;
   }
+  // One legend for all lines, right of the plot below the key (no label per
+  // line: the switches of several strips crowd together).
+  out << "set label " << tag
+      << " \"dotted lines:\\ntransonic-rule switch\\nof a strip (grey),\\nacoustic resonance"
+         "\\n(purple)\" at graph 1.04, graph 0.35 left font ',9' textcolor rgb '#555555'\n";
   return out.str();
 }
 

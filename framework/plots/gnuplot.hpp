@@ -69,10 +69,10 @@ struct PointMark {
   double x = 0;
   std::string kind;  ///< "switch", "resonance"
 };
-/// Dotted vertical lines at each mark, in the kinds' colours of kind_marks,
-/// with a short name ("switch", "res.") at the top; gnuplot arrow and label
-/// tags from `first_tag`. Marks closer than 1 % of the plotted span to one
-/// already drawn share its line.
+/// Dotted vertical lines at each mark (grey: switch, purple: resonance) and
+/// one explaining label right of the plot (below an outside key); arrow and
+/// label tags from `first_tag`. Marks of one kind closer than 1 % of their
+/// span to one already drawn share its line.
 std::string vertical_marks(const std::vector<PointMark>& marks, int first_tag);
 
 }  // namespace astromic::plots

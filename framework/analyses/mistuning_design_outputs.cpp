@@ -192,6 +192,9 @@ ScatterResult scatter_probability(const model::Study& study, const OperatingPoin
   law.spread = s.spread;
   statistics::SampleSolveSettings solve;
   solve.modes = s.modes;
+  // A sample whose iteration does not converge is left out of P(flutter)
+  // (counted in samples, not in converged), not the end of the run.
+  solve.modes.report_unconverged = true;
   ScatterResult out;
   out.samples = s.samples;
   out.deterministic = s.spread == 0.0;
@@ -213,9 +216,14 @@ ScatterResult scatter_probability(const model::Study& study, const OperatingPoin
                           " scale <= 0; reduce the spread");
       assembled.push_back(study.structure->assemble(op, m));
     }
-    found[i] = statistics::least_stable_mode(
-        study, op, omega0_rad_s, assembled,
-        out.deterministic ? nominal_symmetry : MistuningSymmetry::general, nullptr, solve);
+    try {
+      found[i] = statistics::least_stable_mode(
+          study, op, omega0_rad_s, assembled,
+          out.deterministic ? nominal_symmetry : MistuningSymmetry::general, nullptr, solve);
+    } catch (const ConvergenceError&) {
+      found[i].found = true;
+      found[i].converged = false;
+    }
   });
   for (const auto& m : found) {
     if (!m.found || !m.converged) continue;

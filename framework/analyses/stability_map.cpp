@@ -623,13 +623,14 @@ LineMap map_samples(const LineSpec& spec, const std::vector<Breakpoint>& breakpo
         // background, so between two stable samples next to resonances the
         // least stable mu_bar (a maximum of such tails) peaks at an end: a
         // stable pair there is certain. Between two unstable samples it can
-        // dip below zero where two tails (beside two resonances, or with
-        // different critical modes, i.e. another mode's spike at one end)
-        // meet a stable background: such a pair is bisected.
+        // dip below zero wherever the tail meets a stable background (a
+        // spike next to a sustained region, two spikes, another mode's
+        // spike at one end): an unstable pair is certain only when both
+        // samples lie beside the same resonance with the same critical mode.
         const int ra = resonance_near(a), rb = resonance_near(b);
         const bool same_mode =
             samples.at(a).critical.summary.ibpa_index == samples.at(b).critical.summary.ibpa_index;
-        const bool one_tail = same_mode && !(ra >= 0 && rb >= 0 && ra != rb);
+        const bool one_tail = same_mode && ra >= 0 && ra == rb;
         if (c < 0.0 && (ra >= 0 || rb >= 0) && (fa <= 0.0 || one_tail)) c = 0.0;
       } else if (std::count_if(cuts.begin(), cuts.end(),
                                [&](double x) { return x > a && x < b; }) == 1 &&

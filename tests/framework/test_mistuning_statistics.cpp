@@ -295,30 +295,22 @@ TEST(Statistics, AcceptanceAtSpreadZeroAndIndependentOfThreads) {
   using astromic::testing::read_text;
   using astromic::testing::run_cli;
   const auto dir = fresh_dir("mistuning_statistics");
-  // Exact aerodynamics: the table is tested above and costs more than 12 samples.
+  // The table over 0.95-1.06 omega0 (both torsion branches of the
+  // alternate pattern; cheaper than the default range).
   const std::string small =
       " --set mistuning_statistics.samples=3 --set 'mistuning_statistics.spreads=[0.0, 0.03]'"
-      " --set mistuning_statistics.aero_table=false";
+      " --set 'mistuning_statistics.aero_table_frequency_ratio=[0.95, 1.06]'";
   auto one = run_cli("run '" + kConfig + "' -o one --threads 1" + small, dir);
   ASSERT_EQ(one.exit_code, 0) << one.err;
-  auto two = run_cli("run '" + kConfig + "' -o two --threads 2" + small, dir);
-  ASSERT_EQ(two.exit_code, 0) << two.err;
-  // 1 and 2 threads: equal to the last digits only (known issue: with two
-  // samples solved at once some numbers differ by an ulp; the source is not
-  // found yet). Ranks of one thread each are byte-identical
-  // (mpi_byte_identical.sh).
-  {
-    const std::regex number("-?[0-9]+\\.[0-9]+(e-?[0-9]+)?");
-    const std::string a = read_text(dir / "one" / "samples.csv"),
-                      b = read_text(dir / "two" / "samples.csv");
-    std::sregex_iterator ia(a.begin(), a.end(), number), ib(b.begin(), b.end(), number), end;
-    int compared = 0;
-    for (; ia != end && ib != end; ++ia, ++ib, ++compared) {
-      const double x = std::stod(ia->str()), y = std::stod(ib->str());
-      EXPECT_NEAR(x, y, 1e-12 * std::max(1.0, std::abs(x)));
-    }
-    EXPECT_TRUE(ia == end && ib == end);
-    EXPECT_GT(compared, 100);
+  // 1, 2 and 3 threads: byte for byte (docs/architecture.md). 3 threads
+  // split 28 phases x 8 strips unevenly, and two samples are solved at once.
+  for (const std::string threads : {"2", "3"}) {
+    auto other =
+        run_cli("run '" + kConfig + "' -o t" + threads + " --threads " + threads + small, dir);
+    ASSERT_EQ(other.exit_code, 0) << other.err;
+    for (const char* file : {"samples.csv", "statistics.csv", "results.json"})
+      EXPECT_EQ(read_text(dir / "one" / file), read_text(dir / ("t" + threads) / file))
+          << file << ", 1 against " << threads << " threads";
   }
   auto tuned = run_cli("run '" + std::string(ASTROMIC_SOURCE_DIR) +
                            "/configs/nasa_fan/tuned_design_point.toml' -o tuned",

@@ -9,6 +9,7 @@
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
+using astromic::testing::expect_check_and_run_refuse;
 using astromic::testing::fresh_dir;
 using astromic::testing::line_column;
 using astromic::testing::read_text;
@@ -64,22 +65,10 @@ TEST_P(BadConfigTest, RefusedWithLocationAndNoResults) {
   const BadConfig& c = GetParam();
   const fs::path dir = fresh_dir("bad_" + c.name);
   write_text(dir / "case.toml", c.text);
-  for (const std::string command : {"check case.toml", "run case.toml -o out"}) {
-    const auto result = run_cli(command, dir);
-    EXPECT_EQ(result.exit_code, 2) << command << "\n" << result.err;
-    const auto [line, column] = line_column(c.text, c.located_token);
-    const std::string where = "case.toml:" + std::to_string(line) + ":" +
-                              (c.check_column ? std::to_string(column) + ":" : std::string());
-    EXPECT_NE(result.err.find(where), std::string::npos)
-        << c.name << ": expected '" << where << "' in:\n"
-        << result.err;
-    if (!c.key.empty()) {
-      EXPECT_NE(result.err.find(c.key), std::string::npos) << result.err;
-    }
-    EXPECT_NE(result.err.find(c.words), std::string::npos) << result.err;
-    EXPECT_FALSE(fs::exists(dir / "out")) << "a refused config must leave no results";
-    std::cout << "[" << c.name << "] " << result.err.substr(0, result.err.find('\n')) << "\n";
-  }
+  const auto [line, column] = line_column(c.text, c.located_token);
+  const std::string where = "case.toml:" + std::to_string(line) + ":" +
+                            (c.check_column ? std::to_string(column) + ":" : std::string());
+  expect_check_and_run_refuse(dir, "", where, c.key, c.words);
 }
 
 INSTANTIATE_TEST_SUITE_P(Table, BadConfigTest, ::testing::ValuesIn(bad_configs()),

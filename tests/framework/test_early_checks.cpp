@@ -8,6 +8,7 @@
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
+using astromic::testing::expect_check_and_run_refuse;
 using astromic::testing::fresh_dir;
 using astromic::testing::line_column;
 using astromic::testing::read_text;
@@ -183,17 +184,7 @@ TEST_P(EarlyCheck, CheckAndRunRefuseWithLocation) {
   const EarlyCase& c = GetParam();
   const fs::path dir = fresh_dir("early_" + c.name);
   write_text(dir / "case.toml", c.text);
-  for (const std::string command : {"check case.toml ", "run case.toml -o out "}) {
-    const auto result = run_cli(command + c.args, dir);
-    EXPECT_EQ(result.exit_code, 2) << command << c.args << "\n" << result.err;
-    EXPECT_NE(result.err.find("error: " + c.where), std::string::npos)
-        << c.name << ": expected '" << c.where << "' in:\n"
-        << result.err;
-    EXPECT_NE(result.err.find(c.key), std::string::npos) << result.err;
-    EXPECT_NE(result.err.find(c.words), std::string::npos) << result.err;
-    EXPECT_EQ(result.err.find("internal error"), std::string::npos) << result.err;
-    EXPECT_FALSE(fs::exists(dir / "out")) << "a refused config must leave no results";
-  }
+  expect_check_and_run_refuse(dir, c.args, "error: " + c.where, c.key, c.words);
 }
 
 // `check` says how large a study is before anyone runs it, and a study

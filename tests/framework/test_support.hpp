@@ -73,6 +73,26 @@ inline std::pair<int, int> line_column(const std::string& text, const std::strin
   return {line, static_cast<int>(pos - line_start) + 1};
 }
 
+/// `check` and `run` of `dir`/case.toml (with `args`) are both refused:
+/// exit 2, stderr holds `where` (a file:line:column), `key` (unless empty)
+/// and `words`, no "internal error", and no results folder `dir`/out.
+inline void expect_check_and_run_refuse(const std::filesystem::path& dir, const std::string& args,
+                                        const std::string& where, const std::string& key,
+                                        const std::string& words) {
+  for (const std::string command : {"check case.toml ", "run case.toml -o out "}) {
+    const auto result = run_cli(command + args, dir);
+    EXPECT_EQ(result.exit_code, 2) << command << args << "\n" << result.err;
+    EXPECT_NE(result.err.find(where), std::string::npos) << "expected '" << where << "' in:\n"
+                                                         << result.err;
+    if (!key.empty()) {
+      EXPECT_NE(result.err.find(key), std::string::npos) << result.err;
+    }
+    EXPECT_NE(result.err.find(words), std::string::npos) << result.err;
+    EXPECT_EQ(result.err.find("internal error"), std::string::npos) << result.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "out")) << "a refused config must leave no results";
+  }
+}
+
 #ifdef ASTROMIC_TEST_CONFIG_DIR
 /// tests/framework/configs/section.toml: a stability study of one typical
 /// section with Theodorsen aerodynamics, cheap enough for any CLI test.

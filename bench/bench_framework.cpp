@@ -6,8 +6,8 @@
 
 #include "analyses/analysis.hpp"
 #include "analyses/cascade_modes.hpp"
+#include "loader/builtin_plugins.hpp"
 #include "model/frequency_iteration.hpp"
-#include "plugins/builtin_plugins.hpp"
 
 using namespace astromic;
 

@@ -8,7 +8,7 @@
 #include "analyses/cascade_modes.hpp"
 #include "analyses/mistuning_statistics_random.hpp"
 #include "analyses/mistuning_statistics_solver.hpp"
-#include "plugins/builtin_plugins.hpp"
+#include "loader/builtin_plugins.hpp"
 
 using namespace astromic;
 namespace st = astromic::analyses::statistics;

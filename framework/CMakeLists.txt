@@ -5,9 +5,9 @@ add_library(astromic_framework STATIC
   config/config_error.cpp
   config/config_document.cpp
   config/input_file.cpp
-  plugins/plugin_registry.cpp
-  plugins/plugin_probe.cpp
-  plugins/create_aero_model.cpp
+  loader/plugin_registry.cpp
+  loader/plugin_probe.cpp
+  loader/create_aero_model.cpp
   model/strip_flow.cpp
   model/aero_matrices.cpp
   model/study.cpp
@@ -67,7 +67,7 @@ else()
 endif()
 
 # The statically linked list of plugins, for tests (no loading needed).
-add_library(astromic_builtins STATIC plugins/builtin_plugins.cpp)
+add_library(astromic_builtins STATIC loader/builtin_plugins.cpp)
 target_include_directories(astromic_builtins PRIVATE ${CMAKE_SOURCE_DIR}/plugins)
 target_link_libraries(astromic_builtins PUBLIC astromic_framework
   astromic_beam_galerkin_static astromic_typical_section_static

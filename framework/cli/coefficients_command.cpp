@@ -12,10 +12,10 @@
 
 #include "cli/commands.hpp"
 #include "config/config_document.hpp"
+#include "loader/create_aero_model.hpp"
+#include "loader/plugin_registry.hpp"
 #include "model/aero_matrices.hpp"
 #include "plots/gnuplot.hpp"
-#include "plugins/create_aero_model.hpp"
-#include "plugins/plugin_registry.hpp"
 #include "results/json.hpp"
 #include "results/results_writer.hpp"
 

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "config/config_document.hpp"
+#include "loader/plugin_registry.hpp"
 #include "model/aero_matrices.hpp"
-#include "plugins/plugin_registry.hpp"
 
 namespace astromic::model {
 

@@ -16,10 +16,10 @@
 #include "analyses/run_study.hpp"
 #include "build_info.hpp"
 #include "config/config_document.hpp"
+#include "loader/create_aero_model.hpp"
+#include "loader/plugin_registry.hpp"
 #include "model/parallel.hpp"
 #include "model/study.hpp"
-#include "plugins/create_aero_model.hpp"
-#include "plugins/plugin_registry.hpp"
 
 namespace py = pybind11;
 namespace fs = std::filesystem;

@@ -8,9 +8,9 @@
 
 #include "analyses/analysis.hpp"
 #include "analyses/cascade_modes.hpp"
+#include "loader/builtin_plugins.hpp"
 #include "model/strip_flow.hpp"
 #include "model/study.hpp"
-#include "plugins/builtin_plugins.hpp"
 #include "test_support.hpp"
 
 using namespace astromic;

@@ -11,7 +11,7 @@
 
 #include "analyses/analysis.hpp"
 #include "analyses/cascade_modes.hpp"
-#include "plugins/builtin_plugins.hpp"
+#include "loader/builtin_plugins.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;

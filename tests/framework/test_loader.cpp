@@ -4,8 +4,8 @@
 
 #include <astromic/aero_model.hpp>
 
-#include "plugins/builtin_plugins.hpp"
-#include "plugins/plugin_registry.hpp"
+#include "loader/builtin_plugins.hpp"
+#include "loader/plugin_registry.hpp"
 
 namespace fs = std::filesystem;
 using astromic::PluginKind;

@@ -8,7 +8,7 @@
 
 #include "analyses/analysis.hpp"
 #include "analyses/cascade_modes.hpp"
-#include "plugins/builtin_plugins.hpp"
+#include "loader/builtin_plugins.hpp"
 #include "test_support.hpp"
 
 using namespace astromic;

@@ -15,8 +15,8 @@
 #include "analyses/cascade_modes.hpp"
 #include "analyses/mistuning_statistics_random.hpp"
 #include "analyses/mistuning_statistics_solver.hpp"
+#include "loader/builtin_plugins.hpp"
 #include "model/strip_flow.hpp"
-#include "plugins/builtin_plugins.hpp"
 #include "test_support.hpp"
 
 using namespace astromic;

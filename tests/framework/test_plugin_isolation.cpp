@@ -7,8 +7,8 @@
 
 #include <chrono>
 
-#include "plugins/plugin_probe.hpp"
-#include "plugins/plugin_registry.hpp"
+#include "loader/plugin_probe.hpp"
+#include "loader/plugin_registry.hpp"
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;

@@ -15,7 +15,7 @@
 #include "analyses/cascade_modes.hpp"
 #include "analyses/modal.hpp"
 #include "analyses/sensitivities.hpp"
-#include "plugins/builtin_plugins.hpp"
+#include "loader/builtin_plugins.hpp"
 #include "test_support.hpp"
 
 using namespace astromic;

@@ -15,7 +15,7 @@
 
 #include "analyses/analysis.hpp"
 #include "analyses/stability_map.hpp"
-#include "plugins/builtin_plugins.hpp"
+#include "loader/builtin_plugins.hpp"
 #include "test_support.hpp"
 
 using namespace astromic;

@@ -12,9 +12,9 @@
 
 #include "analyses/analysis.hpp"
 #include "analyses/cascade_modes.hpp"
+#include "loader/builtin_plugins.hpp"
 #include "model/strip_flow.hpp"
 #include "model/study.hpp"
-#include "plugins/builtin_plugins.hpp"
 
 using namespace astromic;
 using namespace astromic::model;

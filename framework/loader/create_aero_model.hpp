@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "plugins/plugin_registry.hpp"
+#include "loader/plugin_registry.hpp"
 
 namespace astromic::plugins {
 

@@ -1,4 +1,4 @@
-#include "plugins/plugin_registry.hpp"
+#include "loader/plugin_registry.hpp"
 
 #include <algorithm>
 #include <boost/dll/library_info.hpp>
@@ -9,7 +9,7 @@
 #include <iostream>
 #include <mutex>
 
-#include "plugins/plugin_probe.hpp"
+#include "loader/plugin_probe.hpp"
 #include "results/sha256.hpp"
 
 namespace astromic::plugins {

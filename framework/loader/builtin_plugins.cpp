@@ -1,6 +1,6 @@
 // The plugins of this repository, linked statically: tests use them without
 // loading any library. The CLI loads the same plugins as shared libraries.
-#include "plugins/builtin_plugins.hpp"
+#include "loader/builtin_plugins.hpp"
 
 #include "adamczyk_goldstein/ag_plugin.hpp"
 #include "beam_galerkin/beam_plugin.hpp"

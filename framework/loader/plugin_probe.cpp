@@ -1,4 +1,4 @@
-#include "plugins/plugin_probe.hpp"
+#include "loader/plugin_probe.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -14,7 +14,7 @@
 #include <sstream>
 #include <type_traits>
 
-#include "plugins/plugin_registry.hpp"
+#include "loader/plugin_registry.hpp"
 
 namespace astromic::plugins {
 

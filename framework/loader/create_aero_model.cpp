@@ -1,4 +1,4 @@
-#include "plugins/create_aero_model.hpp"
+#include "loader/create_aero_model.hpp"
 
 #include "config/config_document.hpp"
 

@@ -249,7 +249,8 @@ void plot_pattern(AnalysisRun& run, const std::string& stem, const std::vector<d
          << results::format_number(alternate[b]) << "\n";
   run.out.write_text(stem + ".dat", data.str());
   std::ostringstream body;
-  body << "set title " << plots::quoted(title) << "\nset xlabel 'blade s (from 0)'\n"
+  body << "set title " << plots::study_title(title, run.study)
+       << "\nset xlabel 'blade s (from 0)'\n"
        << "set ylabel 'relative change {/Symbol d}_s'\nset grid y\nset key outside right top\n"
        << "set xrange [-0.5:" << delta.size() - 0.5 << "]\nset style fill solid 0.8\n"
        << "set boxwidth 0.7\n"

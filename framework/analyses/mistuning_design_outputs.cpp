@@ -382,8 +382,7 @@ std::string report_boundary_shift(AnalysisRun& run, Evaluator& evaluator,
   static const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e"};
   std::ostringstream body;
   body << "set title "
-       << plots::quoted("Sustained flutter boundary at axial Mach " + n2s(spec.fixed) + ": " +
-                        study.name)
+       << plots::study_title("Sustained flutter boundary at axial Mach " + n2s(spec.fixed), study)
        << "\nset xlabel 'delta_{max} (%)'\nset ylabel 'boundary rotor speed (rev/min)'\n"
        << "set grid\nset key outside right top\nset offsets graph 0.05, graph 0.05, graph 0.1, "
           "graph 0.1\nplot ";
@@ -484,8 +483,9 @@ std::string report_robustness(AnalysisRun& run, Evaluator& evaluator,
   static const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b"};
   std::ostringstream body;
   body << "set title "
-       << plots::quoted("P(flutter) under random " + base.property + " scatter, " +
-                        std::to_string(base.samples) + " samples: " + study.name)
+       << plots::study_title("P(flutter) under random " + base.property + " scatter, " +
+                                 std::to_string(base.samples) + " samples",
+                             study)
        << "\nset xlabel 'random spread (standard deviation, % of nominal)'\n"
        << "set ylabel 'P(flutter) (bars: 95 % Wilson interval)'\nset yrange [-0.02:1.02]\n"
        << "set grid\nset key outside right top\nset offsets graph 0.05, graph 0.05, 0, 0\nplot ";

@@ -57,7 +57,8 @@ void plot_mode(AnalysisRun& run, const ModeSensitivity& s, const CascadeMode& mo
         << mode.summary.ibpa_deg << " deg, mu = " << mode.summary.mu_bar;
   // One row per parameter (their units differ): d mu left, d nu right.
   std::ostringstream body;
-  body << "set multiplot layout " << parameters.size() << ",2 title " << plots::quoted(title.str())
+  body << "set multiplot layout " << parameters.size() << ",2 title "
+       << plots::study_title(title.str(), run.study)
        << "\nset grid\nset key off\nset xrange [-0.5:" << blades - 0.5 << "]\n"
        << "set xlabel 'blade s (from 0)'\nset format y '%.2g'\n";
   for (std::size_t k = 0; k < parameters.size(); ++k) {

@@ -15,6 +15,7 @@
 
 #include "analyses/analysis.hpp"
 #include "analyses/cascade_modes.hpp"
+#include "analyses/mistuning_statistics_aero_table.hpp"
 #include "analyses/sensitivities.hpp"
 #include "analyses/stability_map.hpp"
 
@@ -122,6 +123,10 @@ struct ScatterSettings {
   std::uint64_t seed = 1;
   std::uint64_t spread_index = 0;  ///< Philox counter word (statistics stream)
   CascadeModesSettings modes;
+  /// The operating point's aerodynamics tabulated in frequency (the
+  /// statistics' table); null: exact aerodynamics, whose per-sample mode
+  /// ranking is cruder (docs/validation.md).
+  const statistics::AeroTable* table = nullptr;
 };
 
 struct ScatterResult {

@@ -219,7 +219,7 @@ ScatterResult scatter_probability(const model::Study& study, const OperatingPoin
     try {
       found[i] = statistics::least_stable_mode(
           study, op, omega0_rad_s, assembled,
-          out.deterministic ? nominal_symmetry : MistuningSymmetry::general, nullptr, solve);
+          out.deterministic ? nominal_symmetry : MistuningSymmetry::general, s.table, solve);
     } catch (const ConvergenceError&) {
       found[i].found = true;
       found[i].converged = false;
@@ -409,6 +409,14 @@ std::string report_robustness(AnalysisRun& run, Evaluator& evaluator,
   const OperatingPoint op = evaluator.operating_points().front();
   const double omega0 = base.modes.reference_frequency_rad_s ? *base.modes.reference_frequency_rad_s
                                                              : first_torsion_frequency(study, op);
+  // One table of the aerodynamics for every pattern and spread: the
+  // structure changes from sample to sample, the aerodynamics of a strip
+  // only with the frequency (mistuning_statistics' defaults: 0.85-1.15
+  // omega0, tolerance 1e-6).
+  run.progress.report("mistuning_design: robustness, tabulating the aerodynamics");
+  const statistics::AeroTable table(study, study.structure->assemble(op, BladeModification{}), op,
+                                    study.structure->geometry().blade_count, 0.85 * omega0,
+                                    1.15 * omega0, 1e-6, study.threads);
   std::vector<std::vector<ScatterResult>> results(patterns.size());
   for (std::size_t i = 0; i < patterns.size(); ++i) {
     const int earlier = same_as_earlier(patterns, i);
@@ -425,6 +433,7 @@ std::string report_robustness(AnalysisRun& run, Evaluator& evaluator,
       ScatterSettings s = base;
       s.spread = spreads[k];
       s.spread_index = k;
+      s.table = &table;
       results[i].push_back(scatter_probability(study, op, omega0, mods, symmetry, s));
     }
   }

@@ -1,9 +1,11 @@
 #include "analyses/mistuning_statistics_solver.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
 #include <astromic/errors.hpp>
 #include <cmath>
+#include <functional>
 #include <numbers>
 
 #include "eigen/complex_eigen.hpp"
@@ -166,89 +168,8 @@ SampleMode least_stable_mode(const model::Study& study, const OperatingPoint& op
 
   const Pencil pencil = wave_pencil(blades, omega0);
   const Eigen::MatrixXcd b0 = with_aero(pencil.mass, problem.aero);
-
-  // First-order prediction of each chosen mode's iterated eigenvalue. With
-  // left eigenvectors w^H = e_c^T X^-1 B^-1 (X all right eigenvectors,
-  // B = E^-1 M E + A(omega0)), gamma(omega) = gamma0 (1 - w^H (A(omega) -
-  // A(omega0)) x) to first order in the aero change; with the table,
-  // A(omega) itself is used (its change in frequency is far from linear
-  // near an acoustic resonance), without it the slope A'(omega0).
-  std::vector<std::complex<double>> slope(chosen.size(), 0.0);
   const Eigen::Index size = static_cast<Eigen::Index>(n) * dof;
-  const bool predict =
-      settings.modes.frequency_iteration && static_cast<Eigen::Index>(pairs.size()) == size;
-  Eigen::MatrixXcd left;  // column c: w_c (w_c^H = e_c^T X^-1 B^-1)
-  if (predict) {
-    Eigen::MatrixXcd x(size, size);
-    for (Eigen::Index j = 0; j < size; ++j)
-      x.col(j) = pairs[static_cast<std::size_t>(j)].wave_coordinates;
-    Eigen::MatrixXcd unit = Eigen::MatrixXcd::Zero(size, static_cast<Eigen::Index>(chosen.size()));
-    for (std::size_t c = 0; c < chosen.size(); ++c)
-      unit(static_cast<Eigen::Index>(chosen[c]), static_cast<Eigen::Index>(c)) = 1.0;
-    left = b0.adjoint().partialPivLu().solve(x.adjoint().partialPivLu().solve(unit));
-  }
-  // w_c^H A x_c, A block diagonal in the phases.
-  auto modal = [&](std::size_t c, const std::vector<Eigen::MatrixXcd>& a) {
-    const Eigen::VectorXcd& v = pairs[chosen[c]].wave_coordinates;
-    std::complex<double> sum = 0.0;
-    for (int r = 0; r < n; ++r)
-      sum += left.col(static_cast<Eigen::Index>(c))
-                 .segment(r * dof, dof)
-                 .dot(a[static_cast<std::size_t>(r)] * v.segment(r * dof, dof));
-    return sum;
-  };
-  if (predict)
-    for (std::size_t c = 0; c < chosen.size(); ++c)
-      slope[c] = -pairs[chosen[c]].gamma * modal(c, slope0);
-  struct Candidate {
-    std::size_t pair = 0;
-    double omega = 0.0;
-    std::complex<double> gamma;
-    double mu = 0.0;
-    bool rough = false;
-  };
-  std::vector<Candidate> candidates;
-  std::vector<Eigen::MatrixXcd> change;
-  for (std::size_t c = 0; c < chosen.size(); ++c) {
-    const std::complex<double> g0 = pairs[chosen[c]].gamma;
-    auto predicted = [&](double omega) -> std::complex<double> {
-      if (use_table && table->contains(omega)) {
-        table->evaluate(omega, change, nullptr, &out.exact_aero_evaluations);
-        for (int r = 0; r < n; ++r)
-          change[static_cast<std::size_t>(r)] -= problem.aero[static_cast<std::size_t>(r)];
-        return g0 * (1.0 - modal(c, change));
-      }
-      return g0 + slope[c] * (omega - omega0);
-    };
-    double omega = omega0;
-    std::complex<double> g = g0;
-    if (predict) {
-      // Secant steps on omega_pred(omega) - omega from omega0.
-      double last = 0.0, last_residual = 0.0;
-      for (int it = 0; it < 12; ++it) {
-        g = predicted(omega);
-        const double next = frequency_of(g, omega0);
-        if (!std::isfinite(next)) break;
-        const double residual = next - omega;
-        if (std::abs(residual) <= 1e-10 * omega0) break;
-        double step = next;
-        if (it > 0 && residual != last_residual) {
-          const double secant = omega - residual * (omega - last) / (residual - last_residual);
-          if (std::isfinite(secant) && std::abs(secant - next) < 0.1 * omega0) step = secant;
-        }
-        last = omega;
-        last_residual = residual;
-        omega = step;
-      }
-    }
-    // A path through a piece the table could not resolve can change
-    // mu_bar far more than the prediction says: always iterated.
-    const bool rough = use_table && !table->smooth_between(std::min(omega0, omega) * 0.995,
-                                                           std::max(omega0, omega) * 1.005);
-    candidates.push_back({chosen[c], omega, g, -root_of_gamma(g).imag(), rough});
-  }
-  std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const Candidate& a, const Candidate& b) { return a.mu > b.mu; });
+  const Eigen::Index m = static_cast<Eigen::Index>(chosen.size());
 
   auto finish = [&](const CascadeEigenpair& pair, double omega_aero) {
     out.summary = summarize(pair, problem, blades);
@@ -256,20 +177,229 @@ SampleMode least_stable_mode(const model::Study& study, const OperatingPoint& op
     out.omega_aero_rad_s = omega_aero;
   };
   if (!settings.modes.frequency_iteration) {
-    finish(pairs[candidates.front().pair], omega0);
+    std::size_t best = chosen.front();
+    for (std::size_t j : chosen)
+      if (-root_of_gamma(pairs[j].gamma).imag() > -root_of_gamma(pairs[best].gamma).imag())
+        best = j;
+    finish(pairs[best], omega0);
     return out;
   }
 
+  // Reduced model on the modes of interest at omega0 (docs/theory/mistuning.md,
+  // "Statistics: cost"): x = X c with X their right eigenvectors, tested with
+  // their left eigenvectors W (w_c^H = e_c^T X_all^-1 B0^-1, so W^H B0 X = I
+  // and W^H K X = diag(gamma)). At any aero frequency the modes of interest
+  // mix among themselves through W^H (A(omega) - A(omega0)) X: the reduced
+  // pencil keeps that mixing exactly (it is what a first-order prediction
+  // per mode misses when modes are close in frequency, as in the two
+  // families of alternate mistuning), and leaves out only the coupling to
+  // the other families, far away in frequency; each candidate is finished on
+  // the full pencil.
+  Eigen::MatrixXcd x_basis(size, m), w_basis(size, m);
+  for (Eigen::Index c = 0; c < m; ++c)
+    x_basis.col(c) = pairs[chosen[static_cast<std::size_t>(c)]].wave_coordinates;
+  if (static_cast<Eigen::Index>(pairs.size()) == size) {
+    Eigen::MatrixXcd x(size, size);
+    for (Eigen::Index j = 0; j < size; ++j)
+      x.col(j) = pairs[static_cast<std::size_t>(j)].wave_coordinates;
+    Eigen::MatrixXcd unit = Eigen::MatrixXcd::Zero(size, m);
+    for (Eigen::Index c = 0; c < m; ++c) unit(static_cast<Eigen::Index>(chosen[c]), c) = 1.0;
+    w_basis = b0.adjoint().partialPivLu().solve(x.adjoint().partialPivLu().solve(unit));
+  } else {
+    w_basis = x_basis;  // Galerkin: the solver did not return every eigenpair
+  }
+  const Eigen::MatrixXcd gram = x_basis.adjoint() * x_basis;
+  const Eigen::MatrixXcd k_reduced = w_basis.adjoint() * pencil.stiffness * x_basis;
+  const Eigen::MatrixXcd m_reduced = w_basis.adjoint() * pencil.mass * x_basis;
+  // W^H blockdiag(a_r) X.
+  auto project = [&](const std::vector<Eigen::MatrixXcd>& a) {
+    Eigen::MatrixXcd p = Eigen::MatrixXcd::Zero(m, m);
+    for (int r = 0; r < n; ++r)
+      p.noalias() += w_basis.middleRows(r * dof, dof).adjoint() *
+                     (a[static_cast<std::size_t>(r)] * x_basis.middleRows(r * dof, dof));
+    return p;
+  };
+  // MAC of X c1 and X c2.
+  auto mac = [&](const Eigen::VectorXcd& c1, const Eigen::VectorXcd& c2) {
+    const double d = std::abs(c1.dot(gram * c2));
+    return d * d / ((c1.dot(gram * c1)).real() * (c2.dot(gram * c2)).real());
+  };
+
+  struct ReducedPairs {
+    Eigen::VectorXcd gamma;
+    Eigen::MatrixXcd right, left;  ///< columns; left.col(i)^H B right.col(i) = 1
+  };
+  auto reduced_pairs = [&](const Eigen::MatrixXcd& b) {
+    const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(b);
+    const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> eig(lu.solve(k_reduced));
+    if (eig.info() != Eigen::Success) throw ConvergenceError("reduced eigen-solve failed");
+    ReducedPairs r{eig.eigenvalues(), eig.eigenvectors(), {}};
+    // L^H = C^-1 B^-1
+    r.left = lu.solve(Eigen::MatrixXcd::Identity(m, m)).adjoint() *
+             r.right.partialPivLu().inverse().adjoint();
+    return r;
+  };
+
+  // A mode of the reduced pencil at the frequency `center`, and its
+  // first-order continuation in the aero frequency about there:
+  // gamma(omega) = gamma_c (1 - u^H (A(omega) - A(center)) v).
+  struct Track {
+    double center = 0.0;
+    std::complex<double> gamma;
+    Eigen::VectorXcd c;     ///< reduced right vector
+    Eigen::VectorXcd u, v;  ///< full left and right vectors (u^H B v = 1)
+    std::vector<Eigen::MatrixXcd> aero_center;
+  };
+  std::vector<Eigen::MatrixXcd> scratch;
+  // The aerodynamics of the predictions: the table's, or without it (or
+  // outside its range) a linear model from the slope at omega0.
+  auto predicted_aero = [&](double omega, std::vector<Eigen::MatrixXcd>& aero) {
+    if (use_table && table->contains(omega)) {
+      table->evaluate(omega, aero, nullptr, &out.exact_aero_evaluations);
+      return;
+    }
+    aero.resize(problem.aero.size());
+    for (std::size_t r = 0; r < aero.size(); ++r)
+      aero[r] = problem.aero[r] + slope0[r] * (omega - omega0);
+  };
+  auto aero_change = [&](const Track& t, double omega) {
+    predicted_aero(omega, scratch);
+    std::complex<double> sum = 0.0;
+    for (int r = 0; r < n; ++r) {
+      const auto rr = static_cast<std::size_t>(r);
+      sum += t.u.segment(r * dof, dof)
+                 .dot((scratch[rr] - t.aero_center[rr]) * t.v.segment(r * dof, dof));
+    }
+    return t.gamma * (1.0 - sum);
+  };
+  // Secant steps on omega_mode(omega) - omega, gamma(omega) = model(omega).
+  auto fixed_point = [&](double omega, const std::function<std::complex<double>(double)>& model,
+                         std::complex<double>& g) {
+    double last = 0.0, last_residual = 0.0;
+    bool ok = false;
+    for (int it = 0; it < 20; ++it) {
+      g = model(omega);
+      const double next = frequency_of(g, omega0);
+      if (!std::isfinite(next)) break;
+      const double residual = next - omega;
+      if (std::abs(residual) <= 1e-10 * omega0) {
+        ok = true;
+        break;
+      }
+      double step = next;
+      if (it > 0 && residual != last_residual) {
+        const double secant = omega - residual * (omega - last) / (residual - last_residual);
+        if (std::isfinite(secant) && std::abs(secant - next) < 0.1 * omega0) step = secant;
+      }
+      last = omega;
+      last_residual = residual;
+      omega = step;
+    }
+    return ok ? omega : std::nan("");
+  };
+
+  const Eigen::MatrixXcd a0_reduced = project(problem.aero);
+  const ReducedPairs at0 = reduced_pairs(m_reduced + a0_reduced);
+  // Each mode of interest: predicted from omega0 to where its frequency
+  // settles, then the reduced pencil is solved again there (one solve per
+  // cluster of modes within kCluster of each other) and the mode, picked
+  // by MAC, continued from that center.
+  constexpr double kCluster = 0.004;
+  auto make_track = [&](double center, const ReducedPairs& rp, Eigen::Index i,
+                        const std::vector<Eigen::MatrixXcd>& aero_center) {
+    Track t;
+    t.center = center;
+    t.gamma = rp.gamma(i);
+    t.c = rp.right.col(i);
+    t.v = x_basis * t.c;
+    t.u = w_basis * rp.left.col(i);
+    t.aero_center = aero_center;
+    return t;
+  };
+  std::vector<double> first_omega(static_cast<std::size_t>(m));
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const Track t = make_track(omega0, at0, i, problem.aero);
+    std::complex<double> g;
+    const double w = fixed_point(
+        frequency_of(t.gamma, omega0), [&](double omega) { return aero_change(t, omega); }, g);
+    first_omega[static_cast<std::size_t>(i)] =
+        std::isfinite(w) ? w : frequency_of(t.gamma, omega0);
+  }
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(m));
+  for (Eigen::Index i = 0; i < m; ++i) order[static_cast<std::size_t>(i)] = i;
+  std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
+    return first_omega[static_cast<std::size_t>(a)] < first_omega[static_cast<std::size_t>(b)];
+  });
+  struct Candidate {
+    Track track;
+    double omega = 0.0;
+    std::complex<double> gamma;
+    double mu = 0.0;
+    bool rough = false;
+  };
+  std::vector<Candidate> candidates;
+  for (std::size_t begin = 0; begin < order.size();) {
+    std::size_t end = begin + 1;
+    const double lo = first_omega[static_cast<std::size_t>(order[begin])];
+    while (end < order.size() &&
+           first_omega[static_cast<std::size_t>(order[end])] <= lo * (1.0 + 2.0 * kCluster))
+      ++end;
+    const double center =
+        0.5 * (lo + first_omega[static_cast<std::size_t>(order[end - 1])]);
+    std::vector<Eigen::MatrixXcd> aero_center;
+    predicted_aero(center, aero_center);
+    const ReducedPairs rp = reduced_pairs(m_reduced + project(aero_center));
+    std::vector<char> taken(static_cast<std::size_t>(m), 0);
+    for (std::size_t k = begin; k < end; ++k) {
+      // The mode at the center most like this omega0 mode (as the exact
+      // iteration follows a mode by MAC from omega0).
+      const Eigen::VectorXcd c0 = at0.right.col(order[k]);
+      Eigen::Index best = 0;
+      double best_mac = -1.0;
+      for (Eigen::Index i = 0; i < m; ++i) {
+        const double value = mac(c0, rp.right.col(i));
+        if (value > best_mac) {
+          best_mac = value;
+          best = i;
+        }
+      }
+      if (taken[static_cast<std::size_t>(best)]) continue;  // same mode, already a candidate
+      taken[static_cast<std::size_t>(best)] = 1;
+      Candidate cand{make_track(center, rp, best, aero_center), 0.0, {}, 0.0, false};
+      std::complex<double> g;
+      double w = fixed_point(
+          center, [&](double omega) { return aero_change(cand.track, omega); }, g);
+      if (!std::isfinite(w)) {
+        w = center;
+        g = cand.track.gamma;
+        cand.rough = true;
+      }
+      cand.omega = w;
+      cand.gamma = g;
+      cand.mu = -root_of_gamma(g).imag();
+      // A path through a piece the table could not resolve can change
+      // mu_bar more than the continuation says: always finished.
+      cand.rough = cand.rough || (use_table && !table->smooth_between(
+                                                   std::min(omega0, w) * 0.995,
+                                                   std::max(omega0, w) * 1.005));
+      candidates.push_back(std::move(cand));
+    }
+    begin = end;
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.mu > b.mu; });
+
   const model::IterationSettings& iteration = settings.modes.iteration;
-  // One mode to its own frequency (secant on omega_mode(omega_a) - omega_a,
-  // as model::iterate_frequencies), its eigenpair at each omega_a by RQI
-  // from the last one; a full solve picks it by correlation when RQI fails.
+  // A candidate finished on the full pencil: at its predicted frequency the
+  // eigenpair by Rayleigh quotient iteration from the reduced one; the
+  // difference to the prediction, held fixed, corrects the continuation for
+  // the next frequency (secant on the corrected model), until the full
+  // eigenpair's frequency equals the aero frequency.
   auto iterate = [&](const Candidate& start, CascadeEigenpair& result, double& omega_aero,
                      std::string& failure) {
-    Eigen::VectorXcd x = pairs[start.pair].wave_coordinates;
+    Eigen::VectorXcd x = start.track.v;
     std::complex<double> gamma = start.gamma;
-    double omega_a = start.omega, last_omega = 0.0, last_residual = 0.0;
-    bool have_last = false;
+    double omega_a = start.omega;
     std::vector<Eigen::MatrixXcd> aero;
     for (int it = 1; it <= iteration.max_iterations; ++it) {
       aero_at(omega_a, aero, nullptr);
@@ -285,18 +415,18 @@ SampleMode least_stable_mode(const model::Study& study, const OperatingPoint& op
         p.aero = aero;
         const auto all = study.solver->solve(p);
         double best = -1.0;
+        const Eigen::VectorXcd reference = x;
         for (const auto& q : all) {
-          const double mac = eigen::modal_assurance(x, q.wave_coordinates);
-          if (mac > best) {
-            best = mac;
+          const double value = eigen::modal_assurance(reference, q.wave_coordinates);
+          if (value > best) {
+            best = value;
             x = q.wave_coordinates;
             gamma = q.gamma;
           }
         }
       }
       const double omega_mode = frequency_of(gamma, omega0);
-      const double residual = omega_mode - omega_a;
-      if (std::abs(residual) <= iteration.tolerance * std::abs(omega_a)) {
+      if (std::abs(omega_mode - omega_a) <= iteration.tolerance * std::abs(omega_a)) {
         eigen::normalize_phase(x);
         result.gamma = gamma;
         result.wave_coordinates = x;
@@ -304,16 +434,12 @@ SampleMode least_stable_mode(const model::Study& study, const OperatingPoint& op
         omega_aero = omega_a;
         return true;
       }
-      double next = omega_mode;
-      if (have_last && residual != last_residual) {
-        const double secant =
-            omega_a - residual * (omega_a - last_omega) / (residual - last_residual);
-        if (std::isfinite(secant) && secant > 0 && std::abs(secant - omega_mode) < 0.5 * omega_a)
-          next = secant;
-      }
-      last_omega = omega_a;
-      last_residual = residual;
-      have_last = true;
+      const std::complex<double> correction = gamma - aero_change(start.track, omega_a);
+      std::complex<double> g;
+      double next = fixed_point(
+          omega_a,
+          [&](double omega) { return aero_change(start.track, omega) + correction; }, g);
+      if (!std::isfinite(next) || next <= 0.0) next = omega_mode;
       omega_a = next;
     }
     failure = "frequency iteration did not converge in " +
@@ -322,9 +448,9 @@ SampleMode least_stable_mode(const model::Study& study, const OperatingPoint& op
     return false;
   };
 
-  // Least stable first; after the first two, a mode is iterated only while
-  // its prediction plus twice the largest prediction error seen (plus a
-  // floor) reaches the least stable iterated mu_bar.
+  // Least stable first; after the first two, a mode is finished only while
+  // its prediction plus twice the largest correction seen (plus a floor)
+  // reaches the least stable finished mu_bar.
   constexpr std::size_t kFirst = 2;
   double best_mu = -1e300, worst_error = 0.0;
   bool have_best = false;

@@ -322,8 +322,7 @@ SampleMode least_stable_mode(const model::Study& study, const OperatingPoint& op
     std::complex<double> g;
     const double w = fixed_point(
         frequency_of(t.gamma, omega0), [&](double omega) { return aero_change(t, omega); }, g);
-    first_omega[static_cast<std::size_t>(i)] =
-        std::isfinite(w) ? w : frequency_of(t.gamma, omega0);
+    first_omega[static_cast<std::size_t>(i)] = std::isfinite(w) ? w : frequency_of(t.gamma, omega0);
   }
   std::vector<Eigen::Index> order(static_cast<std::size_t>(m));
   for (Eigen::Index i = 0; i < m; ++i) order[static_cast<std::size_t>(i)] = i;
@@ -344,8 +343,7 @@ SampleMode least_stable_mode(const model::Study& study, const OperatingPoint& op
     while (end < order.size() &&
            first_omega[static_cast<std::size_t>(order[end])] <= lo * (1.0 + 2.0 * kCluster))
       ++end;
-    const double center =
-        0.5 * (lo + first_omega[static_cast<std::size_t>(order[end - 1])]);
+    const double center = 0.5 * (lo + first_omega[static_cast<std::size_t>(order[end - 1])]);
     std::vector<Eigen::MatrixXcd> aero_center;
     predicted_aero(center, aero_center);
     const ReducedPairs rp = reduced_pairs(m_reduced + project(aero_center));
@@ -379,9 +377,8 @@ SampleMode least_stable_mode(const model::Study& study, const OperatingPoint& op
       cand.mu = -root_of_gamma(g).imag();
       // A path through a piece the table could not resolve can change
       // mu_bar more than the continuation says: always finished.
-      cand.rough = cand.rough || (use_table && !table->smooth_between(
-                                                   std::min(omega0, w) * 0.995,
-                                                   std::max(omega0, w) * 1.005));
+      cand.rough = cand.rough || (use_table && !table->smooth_between(std::min(omega0, w) * 0.995,
+                                                                      std::max(omega0, w) * 1.005));
       candidates.push_back(std::move(cand));
     }
     begin = end;
@@ -437,8 +434,7 @@ SampleMode least_stable_mode(const model::Study& study, const OperatingPoint& op
       const std::complex<double> correction = gamma - aero_change(start.track, omega_a);
       std::complex<double> g;
       double next = fixed_point(
-          omega_a,
-          [&](double omega) { return aero_change(start.track, omega) + correction; }, g);
+          omega_a, [&](double omega) { return aero_change(start.track, omega) + correction; }, g);
       if (!std::isfinite(next) || next <= 0.0) next = omega_mode;
       omega_a = next;
     }

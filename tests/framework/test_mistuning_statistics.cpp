@@ -15,7 +15,9 @@
 #include "analyses/cascade_modes.hpp"
 #include "analyses/mistuning_statistics_random.hpp"
 #include "analyses/mistuning_statistics_solver.hpp"
+#include "eigen/mode_tracking.hpp"
 #include "loader/builtin_plugins.hpp"
+#include "model/frequency_iteration.hpp"
 #include "model/strip_flow.hpp"
 #include "test_support.hpp"
 
@@ -288,6 +290,87 @@ TEST(Statistics, FastSampleSolveMatchesExactFrequencyIteration) {
     EXPECT_NEAR(fast.summary.mu_bar, exact, 2e-4);
     EXPECT_NEAR(fast.summary.mu_bar, exact, 1e-6) << "both iterate the same fixed point";
   }
+}
+
+// Alternate GJ +-10 % with 1 % random scatter on top (the draw of unit 77
+// of the shipped config with samples = 8: seed 1, spread index 2, sample
+// 5). The 28 torsion modes form two families of 14 close modes, and the
+// aerodynamics' change between omega0 and a family's own frequency (about
+// 3 %) mixes the modes of a family: a first-order prediction per mode
+// ranks them wrongly (it reported -0.00479 here, where the least stable
+// mode has -0.00215). Reference: every torsion mode iterated by brute
+// force, a full eigen-solve at each aero frequency and the mode followed
+// by MAC, with the same tabulated aerodynamics (the table is checked
+// against the plugins in AeroTableReproducesTheAerodynamics; what is
+// checked here is the ranking and the following of the modes).
+TEST(Statistics, AlternatePlusRandomFindsTheLeastStableMode) {
+  const model::Study study = load(kConfig);
+  const OperatingPoint op = *study.operating_point;
+  const int n = study.structure->geometry().blade_count;
+  const double omega0 = 1391.1;
+  const BladeMatrices nominal = study.structure->assemble(op, BladeModification{});
+  const st::AeroTable table(study, nominal, op, n, 0.94 * omega0, 1.06 * omega0, 1e-5);
+  st::SampleSolveSettings settings;
+  settings.modes = analyses::read_mode_settings(study.analysis_parameters);
+  const auto f = st::sample_factors(1, 2, 5, n, st::FactorLaw{st::Distribution::normal, 0.01});
+  std::vector<BladeMatrices> blades;
+  for (int b = 0; b < n; ++b) {
+    BladeModification m;
+    m.property_scale["GJ"] = (b % 2 == 0 ? 1.1 : 0.9) * f[static_cast<std::size_t>(b)];
+    blades.push_back(study.structure->assemble(op, m));
+  }
+  const auto fast = st::least_stable_mode(study, op, omega0, blades, MistuningSymmetry::general,
+                                          &table, settings);
+
+  CascadeProblem problem;
+  problem.blade_count = n;
+  problem.reference_frequency_rad_s = omega0;
+  problem.symmetry = MistuningSymmetry::general;
+  for (const auto& b : blades) {
+    problem.mass.push_back(b.mass);
+    problem.stiffness.push_back(b.stiffness);
+  }
+  table.evaluate(omega0, problem.aero);
+  const auto start = study.solver->solve(problem);
+  double exact = -1e300;
+  int modes = 0;
+  for (const auto& p : start) {
+    const auto s = analyses::summarize(p, problem, blades);
+    if (s.family != ModeFamily::torsion || s.nu_bar < 0.7 || s.nu_bar > 1.3) continue;
+    ++modes;
+    CascadeEigenpair mode = p;
+    double omega = model::mode_frequency_rad_s(p, omega0), last = 0.0, last_residual = 0.0;
+    bool converged = false;
+    for (int it = 0; it < 30 && !converged; ++it) {
+      CascadeProblem at = problem;
+      table.evaluate(omega, at.aero);
+      double best = -1.0;
+      CascadeEigenpair next;
+      for (const auto& q : study.solver->solve(at)) {
+        const double mac = eigen::modal_assurance(mode.blade_coordinates, q.blade_coordinates);
+        if (mac > best) {
+          best = mac;
+          next = q;
+        }
+      }
+      mode = next;
+      const double residual = model::mode_frequency_rad_s(mode, omega0) - omega;
+      converged = std::abs(residual) <= 1e-9 * omega;
+      const double step = it > 0 ? omega - residual * (omega - last) / (residual - last_residual)
+                                 : omega + residual;
+      last = omega;
+      last_residual = residual;
+      omega = step;
+    }
+    ASSERT_TRUE(converged);
+    exact = std::max(exact, analyses::summarize(mode, problem, blades).mu_bar);
+  }
+  EXPECT_EQ(modes, 28);
+  std::cout << "alternate + random: fast " << fast.summary.mu_bar << " brute force " << exact
+            << " (" << fast.modes_iterated << " modes finished)\n";
+  ASSERT_TRUE(fast.found && fast.converged);
+  EXPECT_EQ(fast.summary.family, ModeFamily::torsion);
+  EXPECT_NEAR(fast.summary.mu_bar, exact, 1e-6);
 }
 
 TEST(Statistics, AcceptanceAtSpreadZeroAndIndependentOfThreads) {

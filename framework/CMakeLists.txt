@@ -38,7 +38,8 @@ add_library(astromic_framework STATIC
   analyses/mistuning_statistics.cpp
   analyses/mistuning_statistics_aero_table.cpp
   analyses/mistuning_statistics_random.cpp
-  analyses/mistuning_statistics_solver.cpp)
+  analyses/mistuning_statistics_solver.cpp
+  analyses/mistuning_statistics_summary.cpp)
 target_include_directories(astromic_framework PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(astromic_framework PUBLIC BOOST_DLL_USE_STD_FS)

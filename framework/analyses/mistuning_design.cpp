@@ -691,6 +691,7 @@ void design::run_mistuning_design(AnalysisRun& run) {
     scatter.samples = static_cast<std::size_t>(p.get_int("robustness_samples"));
     scatter.seed = static_cast<std::uint64_t>(p.get_int("robustness_seed"));
     scatter.modes = settings;
+    scatter.max_unconverged_fraction = p.get_real("robustness_max_unconverged_fraction");
     const auto t0 = std::chrono::steady_clock::now();
     const double c0 = cpu_seconds();
     md << design::report_robustness(run, evaluator, patterns, spreads, scatter);

@@ -16,6 +16,7 @@
 #include "analyses/analysis.hpp"
 #include "analyses/cascade_modes.hpp"
 #include "analyses/mistuning_statistics_aero_table.hpp"
+#include "analyses/mistuning_statistics_summary.hpp"
 #include "analyses/sensitivities.hpp"
 #include "analyses/stability_map.hpp"
 
@@ -122,6 +123,8 @@ struct ScatterSettings {
   std::size_t samples = 10;
   std::uint64_t seed = 1;
   std::uint64_t spread_index = 0;  ///< Philox counter word (statistics stream)
+  /// More unconverged samples than this share of a spread fail the run.
+  double max_unconverged_fraction = statistics::kDefaultMaxUnconvergedFraction;
   CascadeModesSettings modes;
   /// The operating point's aerodynamics tabulated in frequency (the
   /// statistics' table); null: exact aerodynamics, whose per-sample mode
@@ -130,11 +133,11 @@ struct ScatterSettings {
 };
 
 struct ScatterResult {
-  std::size_t samples = 0, converged = 0, flutter = 0;
+  std::size_t samples = 0, converged = 0, unconverged = 0, flutter = 0;
   double p_flutter = std::nan(""), wilson_low = 0.0, wilson_high = 1.0;
   double mu_mean = std::nan(""), mu_p05 = std::nan(""), mu_p50 = std::nan(""),
          mu_p95 = std::nan("");
-  std::vector<double> mu;  ///< per converged sample
+  std::vector<double> mu;  ///< of the converged samples, ascending
   /// Spread 0: every sample is the nominal pattern, solved once.
   bool deterministic = false;
 };

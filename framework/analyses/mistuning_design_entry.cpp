@@ -1,6 +1,7 @@
 // The `mistuning_design` analysis' parameter table (docs/theory/
 // sensitivities.md, section 7; the run is in mistuning_design.cpp).
 #include "analyses/mistuning_design.hpp"
+#include "analyses/mistuning_statistics_summary.hpp"
 
 namespace astromic::analyses {
 
@@ -185,6 +186,15 @@ AnalysisEntry mistuning_design_analysis() {
        9.0e18,
        {},
        "robustness: Philox key (as mistuning_statistics' seed)"});
+  add({"robustness_max_unconverged_fraction",
+       ParameterType::real,
+       "1",
+       ParameterValue{statistics::kDefaultMaxUnconvergedFraction},
+       0.0,
+       1.0,
+       {},
+       "robustness: unconverged samples are counted (never a number); more than this share of "
+       "any pattern and spread fails the run (as mistuning_statistics' max_unconverged_fraction)"});
   add({"modes_per_point",
        ParameterType::integer,
        "1",

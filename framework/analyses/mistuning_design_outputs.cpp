@@ -225,27 +225,28 @@ ScatterResult scatter_probability(const model::Study& study, const OperatingPoin
       found[i].converged = false;
     }
   });
-  for (const auto& m : found) {
-    if (!m.found || !m.converged) continue;
-    out.mu.push_back(m.summary.mu_bar);
+  std::vector<statistics::SampleOutcome> outcomes;
+  std::string units;
+  for (std::size_t i = 0; i < found.size(); ++i) {
+    if (!found[i].found) continue;
+    outcomes.push_back({found[i].converged, found[i].summary.mu_bar});
+    if (!found[i].converged) units += (units.empty() ? "samples " : ", ") + std::to_string(i);
   }
-  std::size_t weight = 1;
-  if (out.deterministic) weight = s.samples;
-  out.converged = out.mu.size() * weight;
-  for (double mu : out.mu)
-    if (mu > 0.0) out.flutter += weight;
-  if (out.converged > 0) {
-    out.p_flutter = static_cast<double>(out.flutter) / static_cast<double>(out.converged);
-    double mean = 0.0;
-    for (double mu : out.mu) mean += mu / static_cast<double>(out.mu.size());
-    out.mu_mean = mean;
-  }
-  std::tie(out.wilson_low, out.wilson_high) = statistics::wilson(out.flutter, out.converged);
-  std::vector<double> sorted = out.mu;
-  std::sort(sorted.begin(), sorted.end());
-  out.mu_p05 = statistics::percentile(sorted, 0.05);
-  out.mu_p50 = statistics::percentile(sorted, 0.5);
-  out.mu_p95 = statistics::percentile(sorted, 0.95);
+  const statistics::SampleSummary sum =
+      statistics::summarize_samples(outcomes, out.deterministic ? s.samples : 1);
+  statistics::check_unconverged(sum, s.max_unconverged_fraction,
+                                "robustness, spread " + results::format_number(s.spread), units);
+  out.converged = sum.converged;
+  out.unconverged = sum.unconverged;
+  out.flutter = sum.flutter;
+  out.p_flutter = sum.p_flutter;
+  out.wilson_low = sum.wilson_low;
+  out.wilson_high = sum.wilson_high;
+  out.mu_mean = sum.mu_mean;
+  out.mu = sum.mu;
+  out.mu_p05 = sum.mu_p05;
+  out.mu_p50 = sum.mu_p50;
+  out.mu_p95 = sum.mu_p95;
   return out;
 }
 
@@ -438,13 +439,10 @@ std::string report_robustness(AnalysisRun& run, Evaluator& evaluator,
     }
   }
   results::CsvTable csv;
-  csv.columns = {"delta_max",   "pattern",
-                 "spread",      "samples",
-                 "converged",   "flutter_count",
-                 "p_flutter",   "wilson_low",
-                 "wilson_high", "mu_bar_mean",
-                 "mu_bar_p05",  "mu_bar_p50",
-                 "mu_bar_p95",  "verified_worst_mu_bar"};
+  csv.columns = {
+      "delta_max",   "pattern",       "spread",     "samples",    "converged",
+      "unconverged", "flutter_count", "p_flutter",  "wilson_low", "wilson_high",
+      "mu_bar_mean", "mu_bar_p05",    "mu_bar_p50", "mu_bar_p95", "verified_worst_mu_bar"};
   results::Json list = results::Json::array();
   std::ostringstream dat, md;
   md << "## Robustness under random " << base.property << " scatter\n\n"
@@ -460,15 +458,17 @@ std::string report_robustness(AnalysisRun& run, Evaluator& evaluator,
     for (std::size_t k = 0; k < spreads.size(); ++k) {
       const ScatterResult& r = results[i][k];
       csv.add_row({n2s(p.delta_max), p.name, n2s(spreads[k]), std::to_string(r.samples),
-                   std::to_string(r.converged), std::to_string(r.flutter), n2s(r.p_flutter),
-                   n2s(r.wilson_low), n2s(r.wilson_high), n2s(r.mu_mean), n2s(r.mu_p05),
-                   n2s(r.mu_p50), n2s(r.mu_p95), n2s(p.verified_mu)});
+                   std::to_string(r.converged), std::to_string(r.unconverged),
+                   std::to_string(r.flutter), n2s(r.p_flutter), n2s(r.wilson_low),
+                   n2s(r.wilson_high), n2s(r.mu_mean), n2s(r.mu_p05), n2s(r.mu_p50), n2s(r.mu_p95),
+                   n2s(p.verified_mu)});
       results::Json j = results::Json::object();
       j.set("delta_max", p.delta_max);
       j.set("pattern", p.name);
       j.set("spread", spreads[k]);
       j.set("samples", static_cast<std::int64_t>(r.samples));
       j.set("converged", static_cast<std::int64_t>(r.converged));
+      j.set("unconverged", static_cast<std::int64_t>(r.unconverged));
       j.set("flutter_count", static_cast<std::int64_t>(r.flutter));
       j.set("p_flutter", r.p_flutter);
       j.set("wilson_95", results::Json::numbers({r.wilson_low, r.wilson_high}));

@@ -15,6 +15,7 @@
 #include "analyses/cascade_modes.hpp"
 #include "analyses/mistuning_statistics_random.hpp"
 #include "analyses/mistuning_statistics_solver.hpp"
+#include "analyses/mistuning_statistics_summary.hpp"
 #include "model/distributed.hpp"
 #include "model/parallel.hpp"
 #include "model/strip_flow.hpp"
@@ -92,6 +93,12 @@ std::vector<ParameterSpec> statistics_parameters() {
   p.push_back(spec("verify_samples", T::integer, "1", ParameterValue{std::int64_t{0}}, 0.0, 1e6,
                    "also solve n units (spread evenly over the units) the exact way, report the "
                    "largest mu_bar difference and write verification.csv"));
+  p.push_back(spec("max_unconverged_fraction", T::real, "1",
+                   ParameterValue{statistics::kDefaultMaxUnconvergedFraction}, 0.0, 1.0,
+                   "samples whose frequency iteration does not converge are counted and named, "
+                   "never a number (P(flutter) over the converged ones); more than this share "
+                   "of any (operating point, pattern, spread) group fails the run (exit 1); 0: "
+                   "every unconverged sample is fatal"));
   p.push_back(spec("aero_table", T::boolean, "", ParameterValue{true}, {}, {},
                    "tabulate the aerodynamics in frequency once per operating point (false: "
                    "exact aerodynamics at every frequency)"));
@@ -118,6 +125,7 @@ struct Settings {
   double table_lo = 0.85, table_hi = 1.15, table_tolerance = 1e-6;
   std::int64_t rerun = -1;
   std::size_t verify = 0;
+  double max_unconverged_fraction = statistics::kDefaultMaxUnconvergedFraction;
 };
 
 Settings read_settings(const model::Study& study) {
@@ -178,6 +186,7 @@ Settings read_settings(const model::Study& study) {
   s.table_tolerance = p.get_real("aero_table_tolerance");
   s.rerun = p.get_int("sample");
   s.verify = static_cast<std::size_t>(p.get_int("verify_samples"));
+  s.max_unconverged_fraction = p.get_real("max_unconverged_fraction");
   return s;
 }
 
@@ -321,6 +330,7 @@ struct SampleRecord {
   double mu_bar = 0, damping_ratio = 0, frequency_hz = 0, ibpa_deg = 0, participation = 0;
   std::string family;
   std::int64_t modes_iterated = 0, exact_aero = 0;
+  std::string failure;  ///< why the sample did not converge
 };
 
 std::string encode(const SampleRecord& r) {
@@ -331,7 +341,7 @@ std::string encode(const SampleRecord& r) {
       .real(r.frequency_hz)
       .real(r.ibpa_deg)
       .real(r.participation);
-  w.text(r.family).integer(r.modes_iterated).integer(r.exact_aero);
+  w.text(r.family).integer(r.modes_iterated).integer(r.exact_aero).text(r.failure);
   return w.take();
 }
 
@@ -349,6 +359,7 @@ SampleRecord decode(const std::string& bytes) {
   r.family = in.text();
   r.modes_iterated = in.integer();
   r.exact_aero = in.integer();
+  r.failure = in.text();
   return r;
 }
 
@@ -563,6 +574,9 @@ void run_statistics(AnalysisRun& run) {
   openblas_set_num_threads(1);
   statistics::SampleSolveSettings solve_settings;
   solve_settings.modes = s.modes;
+  // An unconverged sample is counted and named (max_unconverged_fraction),
+  // not the end of the run.
+  solve_settings.modes.report_unconverged = true;
   const std::size_t count = unit_count(s);
   run.progress.report("mistuning_statistics: " + std::to_string(count) + " samples");
   const auto started = std::chrono::steady_clock::now();
@@ -574,12 +588,20 @@ void run_statistics(AnalysisRun& run) {
     const OperatingPoint& op = s.points[unit.point];
     SampleRecord r;
     r.factors = factors_of(unit, s, blades);
-    const auto mode = statistics::least_stable_mode(
-        study, op, setups[unit.point].omega0,
-        assemble(study, op, modifications_of(unit, r.factors, s, blades)), symmetry_of(unit, s),
-        setups[unit.point].table.get(), solve_settings);
+    statistics::SampleMode mode;
+    try {
+      mode = statistics::least_stable_mode(
+          study, op, setups[unit.point].omega0,
+          assemble(study, op, modifications_of(unit, r.factors, s, blades)), symmetry_of(unit, s),
+          setups[unit.point].table.get(), solve_settings);
+    } catch (const ConvergenceError& e) {
+      mode.found = true;
+      mode.converged = false;
+      mode.failure = e.what();
+    }
     r.found = mode.found;
     r.converged = mode.converged;
+    r.failure = mode.converged ? "" : mode.failure;
     r.mu_bar = mode.summary.mu_bar;
     r.damping_ratio = mode.summary.damping_ratio;
     r.frequency_hz = mode.summary.frequency_hz;
@@ -637,6 +659,8 @@ void run_statistics(AnalysisRun& run) {
     iterated += r.modes_iterated;
     exact_aero += r.exact_aero;
     const OperatingPoint& op = s.points[unit.point];
+    // An unconverged sample is never a number (its row says converged = false).
+    const bool ok = r.found && r.converged;
     std::vector<std::string> row = {std::to_string(u),
                                     std::to_string(unit.point),
                                     n2s(op.rotor_speed_rad_s),
@@ -647,12 +671,12 @@ void run_statistics(AnalysisRun& run) {
                                     std::to_string(unit.sample),
                                     std::to_string(s.seed),
                                     r.found && r.converged ? "true" : "false",
-                                    r.found ? n2s(r.mu_bar) : "",
-                                    r.found ? n2s(r.damping_ratio) : "",
-                                    r.found ? n2s(r.frequency_hz) : "",
-                                    r.found ? n2s(r.ibpa_deg) : "",
-                                    r.family,
-                                    r.found ? n2s(r.participation) : ""};
+                                    ok ? n2s(r.mu_bar) : "",
+                                    ok ? n2s(r.damping_ratio) : "",
+                                    ok ? n2s(r.frequency_hz) : "",
+                                    ok ? n2s(r.ibpa_deg) : "",
+                                    ok ? r.family : "",
+                                    ok ? n2s(r.participation) : ""};
     for (double f : r.factors) row.push_back(n2s(f));
     samples.add_row(std::move(row));
   }
@@ -661,54 +685,69 @@ void run_statistics(AnalysisRun& run) {
   // statistics.csv and results.json
   results::CsvTable table;
   table.columns = {
-      "operating_point", "rotor_speed_rad_s", "axial_mach",  "pattern",       "spread_index",
-      "spread",          "samples",           "converged",   "flutter_count", "p_flutter",
-      "wilson_low",      "wilson_high",       "mu_bar_mean", "mu_bar_p05",    "mu_bar_p50",
-      "mu_bar_p95",      "mu_bar_nominal"};
+      "operating_point", "rotor_speed_rad_s", "axial_mach",    "pattern",     "spread_index",
+      "spread",          "samples",           "converged",     "unconverged", "flutter_count",
+      "p_flutter",       "wilson_low",        "wilson_high",   "mu_bar_mean", "mu_bar_p05",
+      "mu_bar_p50",      "mu_bar_p95",        "mu_bar_nominal"};
   results::Json stats = results::Json::array();
+  std::vector<std::string> unconverged_lines;
+  std::string fatal;
   for (std::size_t k = 0; k < s.points.size(); ++k)
     for (std::size_t p = 0; p < s.patterns.size(); ++p)
       for (std::size_t j = 0; j < s.spreads.size(); ++j) {
-        std::vector<double> mu;
-        std::size_t flutter = 0;
+        std::vector<statistics::SampleOutcome> outcomes;
+        std::string units;
         for (std::size_t i = 0; i < s.samples; ++i) {
-          const auto& r =
-              records[((k * s.patterns.size() + p) * s.spreads.size() + j) * s.samples + i];
-          if (!r.found || !r.converged) continue;
-          mu.push_back(r.mu_bar);
-          if (r.mu_bar > 0.0) ++flutter;
+          const std::size_t u =
+              ((k * s.patterns.size() + p) * s.spreads.size() + j) * s.samples + i;
+          const auto& r = records[u];
+          if (!r.found) continue;  // no mode of interest: not a sample of the statistics
+          outcomes.push_back({r.converged, r.mu_bar});
+          if (!r.converged) {
+            unconverged_lines.push_back("unit " + std::to_string(u) + " (" + describe(u) +
+                                        "): " + r.failure);
+            units += (units.empty() ? "units " : ", ") + std::to_string(u);
+          }
         }
-        double mean = 0.0;
-        for (double m : mu) mean += m;
-        mean = mu.empty() ? std::nan("") : mean / static_cast<double>(mu.size());
-        std::sort(mu.begin(), mu.end());
-        const auto [lo, hi] = wilson(flutter, mu.size());
-        const double pf = mu.empty()
-                              ? std::nan("")
-                              : static_cast<double>(flutter) / static_cast<double>(mu.size());
+        const statistics::SampleSummary sum = statistics::summarize_samples(outcomes);
         const OperatingPoint& op = s.points[k];
+        if (fatal.empty()) {
+          try {
+            statistics::check_unconverged(sum, s.max_unconverged_fraction,
+                                          "operating point " + std::to_string(k) + ", pattern " +
+                                              s.patterns[p] + ", spread " + n2s(s.spreads[j]),
+                                          units);
+          } catch (const ConvergenceError& e) {
+            fatal = e.what();
+          }
+        }
         table.add_row({std::to_string(k), n2s(op.rotor_speed_rad_s), n2s(op.axial_mach),
                        s.patterns[p], std::to_string(j), n2s(s.spreads[j]),
-                       std::to_string(s.samples), std::to_string(mu.size()),
-                       std::to_string(flutter), n2s(pf), n2s(lo), n2s(hi), n2s(mean),
-                       n2s(percentile(mu, 0.05)), n2s(percentile(mu, 0.5)),
-                       n2s(percentile(mu, 0.95)), n2s(setups[k].reference_mu[p])});
+                       std::to_string(s.samples), std::to_string(sum.converged),
+                       std::to_string(sum.unconverged), std::to_string(sum.flutter),
+                       n2s(sum.p_flutter), n2s(sum.wilson_low), n2s(sum.wilson_high),
+                       n2s(sum.mu_mean), n2s(sum.mu_p05), n2s(sum.mu_p50), n2s(sum.mu_p95),
+                       n2s(setups[k].reference_mu[p])});
         results::Json e = results::Json::object();
         e.set("operating_point", static_cast<std::int64_t>(k));
         e.set("pattern", s.patterns[p]);
         e.set("spread", s.spreads[j]);
         e.set("samples", static_cast<std::int64_t>(s.samples));
-        e.set("converged", static_cast<std::int64_t>(mu.size()));
-        e.set("flutter_count", static_cast<std::int64_t>(flutter));
-        e.set("p_flutter", pf);
-        e.set("wilson_95", results::Json::numbers({lo, hi}));
-        e.set("mu_bar_mean", mean);
+        e.set("converged", static_cast<std::int64_t>(sum.converged));
+        e.set("unconverged", static_cast<std::int64_t>(sum.unconverged));
+        e.set("flutter_count", static_cast<std::int64_t>(sum.flutter));
+        e.set("p_flutter", sum.p_flutter);
+        e.set("wilson_95", results::Json::numbers({sum.wilson_low, sum.wilson_high}));
+        e.set("mu_bar_mean", sum.mu_mean);
         e.set("mu_bar_percentiles_5_50_95",
-              results::Json::numbers(
-                  {percentile(mu, 0.05), percentile(mu, 0.5), percentile(mu, 0.95)}));
+              results::Json::numbers({sum.mu_p05, sum.mu_p50, sum.mu_p95}));
         e.set("mu_bar_nominal", setups[k].reference_mu[p]);
         stats.push(std::move(e));
       }
+  if (!fatal.empty()) {
+    for (const auto& line : unconverged_lines) run.progress.warn("mistuning_statistics: " + line);
+    throw ConvergenceError(fatal);
+  }
   run.out.write_text("statistics.csv", table.to_string());
 
   results::Json& j = run.results;
@@ -760,6 +799,9 @@ void run_statistics(AnalysisRun& run) {
   j.set("modes_iterated", iterated);
   j.set("aero_evaluations_outside_table", exact_aero);
   j.set("statistics", std::move(stats));
+  // results.json "converged" / "unconverged" (one line per unconverged
+  // sample, also on stderr).
+  record_convergence(run, unconverged_lines);
 
   if (s.verify > 0) {
     // The fast path against the exact frequency-iterated solve, units spread
@@ -794,7 +836,7 @@ void run_statistics(AnalysisRun& run) {
       model::ByteReader in(exact[v]);
       const bool found = in.integer() != 0;
       const double mu = in.real();
-      if (!found || !records[u].found) continue;
+      if (!found || !records[u].found || !records[u].converged) continue;
       ++compared;
       const double d = records[u].mu_bar - mu;
       const Unit unit = unit_of(u, s);

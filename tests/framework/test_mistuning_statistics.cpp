@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <astromic/errors.hpp>
 #include <cmath>
 #include <regex>
 
@@ -15,6 +16,7 @@
 #include "analyses/cascade_modes.hpp"
 #include "analyses/mistuning_statistics_random.hpp"
 #include "analyses/mistuning_statistics_solver.hpp"
+#include "analyses/mistuning_statistics_summary.hpp"
 #include "eigen/mode_tracking.hpp"
 #include "loader/builtin_plugins.hpp"
 #include "model/frequency_iteration.hpp"
@@ -290,6 +292,74 @@ TEST(Statistics, FastSampleSolveMatchesExactFrequencyIteration) {
     EXPECT_NEAR(fast.summary.mu_bar, exact, 2e-4);
     EXPECT_NEAR(fast.summary.mu_bar, exact, 1e-6) << "both iterate the same fixed point";
   }
+}
+
+// The counting shared by mistuning_statistics and mistuning_design's
+// robustness: unconverged samples are counted, left out of every number,
+// and beyond the allowed share fail with a ConvergenceError naming them.
+TEST(Statistics, UnconvergedSamplesAreCountedNeverNumbers) {
+  using st::SampleOutcome;
+  const std::vector<SampleOutcome> outcomes = {
+      {true, 0.002}, {false, 123.0}, {true, -0.001}, {true, 0.003}, {false, -7.0}};
+  const auto s = st::summarize_samples(outcomes);
+  EXPECT_EQ(s.samples, 5u);
+  EXPECT_EQ(s.converged, 3u);
+  EXPECT_EQ(s.unconverged, 2u);
+  EXPECT_EQ(s.flutter, 2u);
+  EXPECT_DOUBLE_EQ(s.p_flutter, 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(s.mu_mean, (0.002 - 0.001 + 0.003) / 3.0);
+  EXPECT_DOUBLE_EQ(s.mu_p50, 0.002);
+  const auto w = st::wilson(2, 3);
+  EXPECT_EQ(s.wilson_low, w.first);
+  EXPECT_EQ(s.wilson_high, w.second);
+  // One solve standing for 10 samples (spread 0).
+  const auto d = st::summarize_samples({{true, 0.5}}, 10);
+  EXPECT_EQ(d.samples, 10u);
+  EXPECT_EQ(d.flutter, 10u);
+  EXPECT_TRUE(std::isnan(st::summarize_samples({{false, 1.0}}).p_flutter));
+  EXPECT_NO_THROW(st::check_unconverged(s, 0.4, "group", "units 1, 4"));
+  try {
+    st::check_unconverged(s, 0.39, "group", "units 1, 4");
+    ADD_FAILURE() << "2 of 5 is more than 0.39";
+  } catch (const ConvergenceError& e) {
+    EXPECT_NE(std::string(e.what()).find("2 of 5"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("units 1, 4"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(st::check_unconverged(s, 0.0, "group", ""), ConvergenceError);
+}
+
+// Through the CLI: every sample unconverged (one iteration at tolerance
+// 1e-12). Allowed (max_unconverged_fraction = 1): results written, each
+// row converged = false with no mu_bar, the count in statistics.csv and
+// results.json, which says converged = false and names the units.
+TEST(Statistics, UnconvergedSamplesInTheResults) {
+  using astromic::testing::fresh_dir;
+  using astromic::testing::read_text;
+  using astromic::testing::run_cli;
+  const auto dir = fresh_dir("mistuning_statistics_unconverged");
+  const std::string s =
+      " --set mistuning_statistics.samples=2 --set 'mistuning_statistics.spreads=[0.03]'"
+      " --set 'mistuning_statistics.intentional=[\"tuned\"]'"
+      " --set 'mistuning_statistics.aero_table_frequency_ratio=[0.97, 1.03]'"
+      " --set mistuning_statistics.aero_table_tolerance=1e-4"
+      " --set 'mistuning_statistics.unconverged_modes=\"report\"'"
+      " --set mistuning_statistics.max_iterations=1"
+      " --set mistuning_statistics.iteration_tolerance=1e-12"
+      " --set mistuning_statistics.max_unconverged_fraction=1";
+  auto run = run_cli("run '" + kConfig + "' -o out" + s, dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.err.find("unit 1 (operating point 0, pattern tuned, spread 0.03, sample 1)"),
+            std::string::npos)
+      << run.err;
+  const std::string samples = read_text(dir / "out" / "samples.csv");
+  EXPECT_NE(samples.find("\n1,0,446.8,0.55,tuned,0,0.03,1,1,false,,,,,,,"), std::string::npos)
+      << samples;
+  const std::string stats = read_text(dir / "out" / "statistics.csv");
+  EXPECT_NE(stats.find(",unconverged,"), std::string::npos) << stats;
+  EXPECT_NE(stats.find("tuned,0,0.03,2,0,2,0,null,"), std::string::npos) << stats;
+  const std::string json = read_text(dir / "out" / "results.json");
+  EXPECT_NE(json.find("\"unconverged\": 2"), std::string::npos);
+  EXPECT_NE(json.find("\"converged\": false"), std::string::npos);
 }
 
 // Alternate GJ +-10 % with 1 % random scatter on top (the draw of unit 77

@@ -166,40 +166,71 @@ namespace {
 // row on one thread) share them: kept per thread for the last (M, k).
 struct SingularPart {
   std::vector<double> re, im;
+  bool current = false;  ///< made for the cache's (M, k, log cut)
 };
+
+// re = Re(c) cauchy + sum_p Re(log_coef[p]) xlog[p], im likewise, each
+// entry summed in registers in the order p = 0, 1, ... (the same bits as
+// adding one term at a time over the whole matrix) and stored once. Added
+// one term at a time, the 2 (1 + log_terms) read-modify-write sweeps of re
+// and im were the largest part of solve(), and their time depended on the
+// memory layout: after the split into files the same instructions took
+// about 1.7 times as long, 9 % of a new strip.
+void make_singular_part(const CaseData& q, const SmithCascade::Grid& grid, SingularPart& part) {
+  using V = numerics::Vec<2>;
+  const std::size_t nn = static_cast<std::size_t>(grid.n) * static_cast<std::size_t>(grid.n);
+  const cd c_cauchy = q.beta / kTwoPi;
+  part.re.resize(nn);
+  part.im.resize(nn);
+  const int terms = q.log_terms;
+  const double* xl[kLogTerms];
+  double lr[kLogTerms], li[kLogTerms];
+  for (int p = 0; p < terms; ++p) {
+    xl[p] = grid.xlog[p].data();
+    lr[p] = q.log_coef[p].real();
+    li[p] = q.log_coef[p].imag();
+  }
+  const double cr = c_cauchy.real(), ci = c_cauchy.imag();
+  const double* cauchy = grid.cauchy.data();
+  std::size_t ij = 0;
+  for (; ij + 2 <= nn; ij += 2) {
+    V x;
+    numerics::load_lanes(x, cauchy + ij);
+    V acc_r = cr * x, acc_i = ci * x;
+    for (int p = 0; p < terms; ++p) {
+      numerics::load_lanes(x, xl[p] + ij);
+      acc_r += lr[p] * x;
+      acc_i += li[p] * x;
+    }
+    numerics::store_lanes(part.re.data() + ij, acc_r);
+    numerics::store_lanes(part.im.data() + ij, acc_i);
+  }
+  for (; ij < nn; ++ij) {
+    double acc_r = cr * cauchy[ij], acc_i = ci * cauchy[ij];
+    for (int p = 0; p < terms; ++p) {
+      acc_r += lr[p] * xl[p][ij];
+      acc_i += li[p] * xl[p][ij];
+    }
+    part.re[ij] = acc_r;
+    part.im[ij] = acc_i;
+  }
+  part.current = true;
+}
 
 const SingularPart& singular_part(const CaseData& q, const SmithCascade::Grid& grid) {
   struct Cache {
     double mach = -1.0, k = -1.0, log_cut = 0.0;
-    std::map<int, SingularPart> by_points;
+    std::map<int, SingularPart> by_points;  // storage reused from strip to strip
   };
   thread_local Cache cache;
   if (cache.mach != q.mach || cache.k != q.k || cache.log_cut != q.log_cut) {
     cache.mach = q.mach;
     cache.k = q.k;
     cache.log_cut = q.log_cut;
-    cache.by_points.clear();
+    for (auto& entry : cache.by_points) entry.second.current = false;
   }
-  auto [it, fresh] = cache.by_points.try_emplace(grid.n);
-  SingularPart& part = it->second;
-  if (fresh) {
-    const std::size_t nn = static_cast<std::size_t>(grid.n) * static_cast<std::size_t>(grid.n);
-    const cd c_cauchy = q.beta / kTwoPi;
-    part.re.resize(nn);
-    part.im.resize(nn);
-    for (std::size_t ij = 0; ij < nn; ++ij) {
-      part.re[ij] = c_cauchy.real() * grid.cauchy[ij];
-      part.im[ij] = c_cauchy.imag() * grid.cauchy[ij];
-    }
-    for (int p = 0; p < q.log_terms; ++p) {
-      const double lr = q.log_coef[p].real(), li = q.log_coef[p].imag();
-      const double* xl = grid.xlog[p].data();
-      for (std::size_t ij = 0; ij < nn; ++ij) {
-        part.re[ij] += lr * xl[ij];
-        part.im[ij] += li * xl[ij];
-      }
-    }
-  }
+  SingularPart& part = cache.by_points[grid.n];
+  if (!part.current) make_singular_part(q, grid, part);
   return part;
 }
 

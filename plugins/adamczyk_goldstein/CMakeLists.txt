@@ -2,12 +2,13 @@
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_library(astromic_ag_core STATIC supersonic_cascade.cpp collocation.cpp far_contour.cpp
-                                    special_functions.cpp dense_kernels.cpp)
+                                    special_functions.cpp)
 target_include_directories(astromic_ag_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# No BLAS/LAPACK: the small complex products and LU solves are in
-# dense_kernels.cpp (a library call's overhead dominated at these sizes, and
-# OpenBLAS brought worker threads into every process that loaded the plugin).
-target_link_libraries(astromic_ag_core PUBLIC astromic::sdk Eigen3::Eigen)
+# No BLAS/LAPACK: the small complex products, LU solves and Chebyshev sums
+# come from plugins/numerics (a library call's overhead dominated at these
+# sizes, and OpenBLAS brought worker threads into every process that loaded
+# the plugin).
+target_link_libraries(astromic_ag_core PUBLIC astromic::sdk Eigen3::Eigen astromic_numerics)
 # Hidden visibility so that the MODULE exports only the plugin entry points.
 set_target_properties(astromic_ag_core PROPERTIES POSITION_INDEPENDENT_CODE ON
                                                   CXX_VISIBILITY_PRESET hidden
@@ -15,8 +16,8 @@ set_target_properties(astromic_ag_core PROPERTIES POSITION_INDEPENDENT_CODE ON
 target_compile_features(astromic_ag_core PUBLIC cxx_std_20)
 # Complex products and quotients of finite numbers without the C99 Annex G
 # inf/nan recovery (a library call per operation otherwise). No FMA
-# contraction: the AVX2/AVX-512 versions of the kernels must give the
-# baseline's bits (results independent of ASTROMIC_SIMD).
+# contraction (also a PUBLIC option of astromic_numerics): results
+# independent of ASTROMIC_SIMD.
 target_compile_options(astromic_ag_core PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fcx-limited-range>
                                                 $<$<CXX_COMPILER_ID:GNU>:-ffp-contract=off>)
 

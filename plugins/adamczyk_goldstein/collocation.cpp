@@ -4,13 +4,18 @@
 // thread), the solve per phase and the loads.
 #include <Eigen/Dense>
 #include <array>
+#include <cstdlib>
 #include <astromic/errors.hpp>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
 
 #include "cascade_internal.hpp"
-#include "dense_kernels.hpp"
+#include "numerics/chebyshev.hpp"
+#include "numerics/complex_dense.hpp"
+#include "numerics/lanes.hpp"
+#include "numerics/padded_lu.hpp"
 
 namespace astromic::supersonic::detail {
 namespace {
@@ -83,27 +88,52 @@ double scaled_panel_length(const CascadeGeometry& g, double h0) {
   return h0 / std::max(1.0, omega_max / 3.0);
 }
 
-// Solves a x = b (b: one column per right-hand side) by LU with partial
-// pivoting, overwriting a and b with the solution (dense_kernels.hpp).
+// Solves a x = b (b: one column per right-hand side, replaced by x; a is
+// left unspecified) by the padded-row LU of plugins/numerics.
 void solve_in_place(Eigen::MatrixXcd& a, Eigen::MatrixXcd& b) {
-  if (!dense::solve(a, b))
+  const int n = static_cast<int>(a.rows()), rhs = static_cast<int>(b.cols());
+  const std::size_t row = numerics::padded_row_length(n, rhs);
+  // Split rows, 64-byte aligned (whole AVX-512 vectors), the padding zero.
+  thread_local std::vector<double> store;
+  const std::size_t doubles = row * static_cast<std::size_t>(n);
+  double* re = numerics::aligned_doubles(store, 2 * doubles);
+  double* im = re + doubles;
+  std::fill(re, re + 2 * doubles, 0.0);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      re[i * row + j] = a(i, j).real();
+      im[i * row + j] = a(i, j).imag();
+    }
+  for (int j = 0; j < rhs; ++j)
+    for (int i = 0; i < n; ++i) {
+      re[i * row + n + j] = b(i, j).real();
+      im[i * row + n + j] = b(i, j).imag();
+    }
+  bool finite = numerics::solve_padded(re, im, n, rhs, static_cast<int>(row));
+  for (int j = 0; j < rhs && finite; ++j)
+    for (int i = 0; i < n; ++i) {
+      b(i, j) = Complex(re[i * row + n + j], im[i * row + n + j]);
+      finite = finite && std::isfinite(b(i, j).real()) && std::isfinite(b(i, j).imag());
+    }
+  if (!finite)
     throw ConvergenceError("adamczyk_goldstein: singular or non-finite collocation system");
 }
 
 // c = alpha a b (+ c when accumulate) for column-major blocks (unit inner stride).
 template <class A, class B, class C>
 void multiply_add(Complex alpha, const A& a, const B& b, bool accumulate, C&& c) {
-  dense::multiply(static_cast<int>(a.rows()), static_cast<int>(b.cols()),
-                  static_cast<int>(a.cols()), alpha, a.data(), static_cast<int>(a.outerStride()),
-                  b.data(), static_cast<int>(b.outerStride()), accumulate, c.data(),
-                  static_cast<int>(c.outerStride()));
+  numerics::complex_multiply(
+      static_cast<int>(a.rows()), static_cast<int>(b.cols()), static_cast<int>(a.cols()), alpha,
+      a.data(), static_cast<int>(a.outerStride()), b.data(), static_cast<int>(b.outerStride()),
+      accumulate, c.data(), static_cast<int>(c.outerStride()));
 }
 
 // target.leftCols(source.cols()) += factor * source, same row count
 // (Eigen's expression for a complex scalar times a complex matrix was five
 // times slower than this loop here).
 void add_scaled(Eigen::MatrixXcd& target, Complex factor, const Eigen::MatrixXcd& source) {
-  dense::add_scaled(target.data(), factor, source.data(), static_cast<std::size_t>(source.size()));
+  numerics::complex_add_scaled(target.data(), factor, source.data(),
+                               static_cast<std::size_t>(source.size()));
 }
 
 // Blade pressure from the emitted downwash, p = (a + H * a) / beta, as a
@@ -215,8 +245,8 @@ void far_kernel_by_series(const SigmaFree& parts, const Mesh& mesh, const Eigen:
   even_im.resize(pairs);
   odd_re.resize(pairs);
   odd_im.resize(pairs);
-  dense::chebyshev_pairs(a_re.data(), a_im.data(), nc, parts.far_w.data(), pairs, even_re.data(),
-                         even_im.data(), odd_re.data(), odd_im.data());
+  numerics::chebyshev_even_odd_sums(a_re.data(), a_im.data(), nc, parts.far_w.data(), pairs,
+                                    even_re.data(), even_im.data(), odd_re.data(), odd_im.data());
   const int nb = mesh.n_blade();
   std::size_t q = 0;
   for (int j = 0; j < nb; ++j)
@@ -391,11 +421,13 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
 std::shared_ptr<SigmaFree> sigma_free(const CascadeGeometry& g, const Resolution& res,
                                       bool isolated) {
   struct Entry {
-    std::array<double, 10> key;
+    std::array<double, 12> key;
     std::shared_ptr<SigmaFree> value;
   };
   thread_local std::vector<Entry> cache;
-  const std::array<double, 10> key = {g.mach,
+  // Everything the cached parts depend on (the contour nodes and sharing
+  // too: the shared contour is part of them).
+  const std::array<double, 12> key = {g.mach,
                                       g.k,
                                       g.e,
                                       g.d,
@@ -404,6 +436,8 @@ std::shared_ptr<SigmaFree> sigma_free(const CascadeGeometry& g, const Resolution
                                       double(res.image_sum == ImageSum::contour),
                                       double(res.images),
                                       res.far_decay,
+                                      double(res.contour_nodes),
+                                      double(res.share_contour),
                                       double(isolated)};
   for (const Entry& e : cache)
     if (e.key == key) return e.value;
@@ -477,8 +511,9 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
                    pole_corrections(g, *parts->generic, poles, correction))) {
       if (parts->far_exp.size() == 0) parts->far_exp = exponential_table(*parts->generic, rc);
       phase_weights(*parts->generic, g.sigma, weights);
-      dense::multiply(nc, 1, static_cast<int>(weights.size()), 1.0, parts->far_exp.data(), nc,
-                      weights.data(), static_cast<int>(weights.size()), false, kc.data(), nc);
+      numerics::complex_multiply(nc, 1, static_cast<int>(weights.size()), 1.0,
+                                 parts->far_exp.data(), nc, weights.data(),
+                                 static_cast<int>(weights.size()), false, kc.data(), nc);
       if (!serves)
         for (std::size_t q = 0; q < poles.size(); ++q)
           for (int c = 0; c < nc; ++c) kc[c] += correction[q] * exp_finite(poles[q] * rc[c]);

@@ -108,6 +108,89 @@ void add_scaled_column_baseline(const double* column, double value_r, double val
   add_scaled_column_body(column, value_r, value_i, out_r, out_i, size);
 }
 
+// Clenshaw in w for the even (T_l) and odd (V_l) halves of the series at
+// once, L points per vector, the recurrences in registers. Per point the
+// arithmetic is that of the scalar tail, so all versions agree bit for bit.
+template <int L>
+[[gnu::always_inline]] inline void even_odd_body(const double* a_re, const double* a_im, int nc,
+                                                 const double* w, std::size_t count,
+                                                 double* even_re, double* even_im, double* odd_re,
+                                                 double* odd_im) {
+  using V = Vec<L>;
+  const int top_even = 2 * ((nc - 1) / 2), top_odd = 1 + 2 * ((nc - 2) / 2);
+  const double a1_re = nc > 1 ? a_re[1] : 0.0, a1_im = nc > 1 ? a_im[1] : 0.0;
+  std::size_t q = 0;
+  for (; q + L <= count; q += L) {
+    V wv;
+    load_lanes(wv, w + q);
+    const V two_w = wv + wv;
+    V e1r{}, e1i{}, e2r{}, e2i{}, o1r{}, o1i{}, o2r{}, o2i{};
+    for (int m = top_even; m >= 2; m -= 2) {
+      const V nr = (two_w * e1r + a_re[m]) - e2r;
+      const V ni = (two_w * e1i + a_im[m]) - e2i;
+      e2r = e1r;
+      e2i = e1i;
+      e1r = nr;
+      e1i = ni;
+    }
+    for (int m = top_odd; m >= 3; m -= 2) {
+      const V nr = (two_w * o1r + a_re[m]) - o2r;
+      const V ni = (two_w * o1i + a_im[m]) - o2i;
+      o2r = o1r;
+      o2i = o1i;
+      o1r = nr;
+      o1i = ni;
+    }
+    // sum c_l phi_l = c_0 + b_1 phi_1 - b_2: phi_1 = T_1(w) = w (even part,
+    // c_0 = a_0 / 2), V_1(w) = 2 w - 1 (odd part, c_0 = a_1).
+    const V v1 = two_w - 1.0;
+    store_lanes(even_re + q, V((wv * e1r + 0.5 * a_re[0]) - e2r));
+    store_lanes(even_im + q, V((wv * e1i + 0.5 * a_im[0]) - e2i));
+    store_lanes(odd_re + q, V((v1 * o1r + a1_re) - o2r));
+    store_lanes(odd_im + q, V((v1 * o1i + a1_im) - o2i));
+  }
+  for (; q < count; ++q) {
+    const double wv = w[q], two_w = wv + wv;
+    double e1r = 0, e1i = 0, e2r = 0, e2i = 0, o1r = 0, o1i = 0, o2r = 0, o2i = 0;
+    for (int m = top_even; m >= 2; m -= 2) {
+      const double nr = (two_w * e1r + a_re[m]) - e2r;
+      const double ni = (two_w * e1i + a_im[m]) - e2i;
+      e2r = e1r;
+      e2i = e1i;
+      e1r = nr;
+      e1i = ni;
+    }
+    for (int m = top_odd; m >= 3; m -= 2) {
+      const double nr = (two_w * o1r + a_re[m]) - o2r;
+      const double ni = (two_w * o1i + a_im[m]) - o2i;
+      o2r = o1r;
+      o2i = o1i;
+      o1r = nr;
+      o1i = ni;
+    }
+    const double v1 = two_w - 1.0;
+    even_re[q] = (wv * e1r + 0.5 * a_re[0]) - e2r;
+    even_im[q] = (wv * e1i + 0.5 * a_im[0]) - e2i;
+    odd_re[q] = (v1 * o1r + a1_re) - o2r;
+    odd_im[q] = (v1 * o1i + a1_im) - o2i;
+  }
+}
+[[gnu::target("arch=x86-64-v4")]] void even_odd_avx512(const double* a_re, const double* a_im,
+                                                       int nc, const double* w, std::size_t count,
+                                                       double* er, double* ei, double* orr,
+                                                       double* oi) {
+  even_odd_body<8>(a_re, a_im, nc, w, count, er, ei, orr, oi);
+}
+[[gnu::target("arch=x86-64-v3")]] void even_odd_avx2(const double* a_re, const double* a_im, int nc,
+                                                     const double* w, std::size_t count, double* er,
+                                                     double* ei, double* orr, double* oi) {
+  even_odd_body<4>(a_re, a_im, nc, w, count, er, ei, orr, oi);
+}
+void even_odd_baseline(const double* a_re, const double* a_im, int nc, const double* w,
+                       std::size_t count, double* er, double* ei, double* orr, double* oi) {
+  even_odd_body<2>(a_re, a_im, nc, w, count, er, ei, orr, oi);
+}
+
 }  // namespace
 
 const std::vector<double>& lobatto_points(int m) {
@@ -151,13 +234,20 @@ void chebyshev_coefficients(const std::complex<double>* values, int m, double* c
 
 void chebyshev_sum(const double* coef_r, const double* coef_i, int degree, const double* u,
                    double* out_r, double* out_i, std::size_t count) {
-  static const auto implementation = ASTROMIC_NUMERICS_PICK(chebyshev_sum);
+  const auto implementation = ASTROMIC_NUMERICS_PICK(chebyshev_sum);
   implementation(coef_r, coef_i, degree, u, out_r, out_i, count);
+}
+
+void chebyshev_even_odd_sums(const double* a_re, const double* a_im, int nc, const double* w,
+                             std::size_t count, double* even_re, double* even_im, double* odd_re,
+                             double* odd_im) {
+  const auto implementation = ASTROMIC_NUMERICS_PICK(even_odd);
+  implementation(a_re, a_im, nc, w, count, even_re, even_im, odd_re, odd_im);
 }
 
 void add_scaled_column(const double* column, double value_r, double value_i, double* out_r,
                        double* out_i, std::size_t size) {
-  static const auto implementation = ASTROMIC_NUMERICS_PICK(add_scaled_column);
+  const auto implementation = ASTROMIC_NUMERICS_PICK(add_scaled_column);
   implementation(column, value_r, value_i, out_r, out_i, size);
 }
 

@@ -1,12 +1,23 @@
 #include "numerics/padded_lu.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <utility>
+#include <vector>
 
 #include "numerics/lanes.hpp"
 
 namespace astromic::numerics {
+
+double* aligned_doubles(std::vector<double>& storage, std::size_t count) {
+  constexpr std::size_t kAlign = kMaxLanes * sizeof(double);
+  if (storage.size() < count + kMaxLanes) storage.resize(count + kMaxLanes);
+  const auto address = reinterpret_cast<std::uintptr_t>(storage.data());
+  return storage.data() + (kAlign - address % kAlign) % kAlign / sizeof(double);
+}
+
 namespace {
 
 // Each row is `width` vectors (real and imaginary parts apart, zero padded),
@@ -16,7 +27,6 @@ template <int L>
 [[gnu::always_inline]] inline bool solve_padded_body(double* flat_r, double* flat_i, int n, int rhs,
                                                      int row_length) {
   using Lanes = Vec<L>;
-  if (row_length > kMaxPaddedRow) return false;
   Lanes* const re = reinterpret_cast<Lanes*>(flat_r);
   Lanes* const im = reinterpret_cast<Lanes*>(flat_i);
   const int width = row_length / L;
@@ -45,6 +55,9 @@ template <int L>
       Lanes* target_r = re + i * width;
       Lanes* target_i = im + i * width;
       const double a_r = flat_r[at(i, k)], a_i = flat_i[at(i, k)];
+      // Zero multipliers are common (block-triangular systems) and change
+      // nothing: skipped.
+      if (a_r == 0.0 && a_i == 0.0) continue;
       const double l_r = a_r * inv_r - a_i * inv_i;
       const double l_i = a_r * inv_i + a_i * inv_r;
       for (int v = k / L; v < width; ++v) {
@@ -55,11 +68,17 @@ template <int L>
   }
   // Back substitution, one right-hand side at a time: y holds the unknowns
   // found so far and zeros elsewhere, so that each row's sum runs over whole
-  // vectors (the entries below the diagonal are finite and meet zeros).
+  // vectors (the entries below the diagonal are finite and meet zeros) of
+  // the first n columns, rounded up to whole groups of kMaxLanes.
+  const int unknown_length = (n + kMaxLanes - 1) / kMaxLanes * kMaxLanes;
+  const int unknown_width = unknown_length / L;
+  thread_local std::vector<double> y_store;
+  double* const y_store_r = aligned_doubles(y_store, static_cast<std::size_t>(2 * unknown_length));
+  double* const y_store_i = y_store_r + unknown_length;
+  Lanes* const y_r = reinterpret_cast<Lanes*>(y_store_r);
+  Lanes* const y_i = reinterpret_cast<Lanes*>(y_store_i);
   for (int c = n; c < n + rhs; ++c) {
-    alignas(64) double y_store_r[kMaxPaddedRow] = {}, y_store_i[kMaxPaddedRow] = {};
-    Lanes* const y_r = reinterpret_cast<Lanes*>(y_store_r);
-    Lanes* const y_i = reinterpret_cast<Lanes*>(y_store_i);
+    std::fill(y_store_r, y_store_r + 2 * unknown_length, 0.0);
     for (int i = n - 1; i >= 0; --i) {
       // Eight partial sums, one per position modulo 8, whatever the vector
       // length (kGroup vectors of L lanes), added in a fixed tree: the
@@ -68,7 +87,7 @@ template <int L>
       Lanes sum_r[kGroup] = {}, sum_i[kGroup] = {};
       const Lanes* a_r = re + i * width;
       const Lanes* a_i = im + i * width;
-      for (int v = i / kMaxLanes * kGroup; v < width; v += kGroup) {
+      for (int v = i / kMaxLanes * kGroup; v < unknown_width; v += kGroup) {
         for (int g = 0; g < kGroup; ++g) {
           sum_r[g] += a_r[v + g] * y_r[v + g] - a_i[v + g] * y_i[v + g];
           sum_i[g] += a_r[v + g] * y_i[v + g] + a_i[v + g] * y_r[v + g];
@@ -115,7 +134,7 @@ std::size_t padded_row_length(int n, int rhs) {
 }
 
 bool solve_padded(double* re, double* im, int n, int rhs, int row_length) {
-  static const auto implementation = ASTROMIC_NUMERICS_PICK(solve_padded);
+  const auto implementation = ASTROMIC_NUMERICS_PICK(solve_padded);
   return implementation(re, im, n, rhs, row_length);
 }
 

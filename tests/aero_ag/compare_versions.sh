@@ -7,8 +7,10 @@
 #
 #   tests/aero_ag/compare_versions.sh OLD_TREE [COUNT] [SEED] [FRACTION]
 #
-# OLD_TREE holds the other version's plugins/adamczyk_goldstein and sdk, e.g.
-#   mkdir /tmp/ag_main && git archive main plugins/adamczyk_goldstein sdk | tar -x -C /tmp/ag_main
+# OLD_TREE holds the other version's plugins/adamczyk_goldstein, plugins/numerics
+# and sdk, e.g.
+#   mkdir /tmp/ag_main && git archive main plugins/adamczyk_goldstein plugins/numerics sdk |
+#     tar -x -C /tmp/ag_main
 # Both cores are compiled here with the plugin's flags (-O3,
 # -fcx-limited-range, -ffp-contract=off) into /tmp/astromic_ag_compare.
 set -euo pipefail
@@ -24,8 +26,13 @@ build() {  # tree output
   for f in "$tree"/plugins/adamczyk_goldstein/*.cpp; do
     case $(basename "$f") in ag_plugin.cpp | ag_export.cpp) ;; *) sources+=("$f") ;; esac
   done
+  # Versions from 1.5.0 on take their dense kernels from plugins/numerics.
+  if grep -q astromic_numerics "$tree/plugins/adamczyk_goldstein/CMakeLists.txt"; then
+    sources+=("$tree"/plugins/numerics/*.cpp)
+  fi
   g++ -std=c++20 -O3 -DNDEBUG -fcx-limited-range -ffp-contract=off \
-    -I"$tree/plugins/adamczyk_goldstein" -I"$tree/sdk/include" -isystem /usr/include/eigen3 \
+    -I"$tree/plugins/adamczyk_goldstein" -I"$tree/plugins/numerics/include" \
+    -I"$tree/sdk/include" -isystem /usr/include/eigen3 \
     "$new_tree/tests/aero_ag/compare_versions.cpp" "${sources[@]}" "$tree/sdk/src/errors.cpp" \
     -o "$out"
 }

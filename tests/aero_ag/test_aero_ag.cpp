@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "ag_plugin.hpp"
-#include "dense_kernels.hpp"
+#include "numerics/lanes.hpp"
 #include "supersonic_cascade.hpp"
 
 namespace {
@@ -459,14 +459,14 @@ bool same_bits(const AeroCoefficients& a, const AeroCoefficients& b) {
 }
 
 TEST(Determinism, SameBitsOnColdAndWarmCachesAndEveryInstructionSet) {
-  namespace dense = astromic::supersonic::dense;
-  const int best = dense::set_simd_level(3);
+  namespace numerics = astromic::numerics;
+  const int best = numerics::set_simd_level(3);
   const SupersonicCascade model;
   for (const AeroCase& c : {make_case(1.1, 0.4613, 0.6, 57.7, 38.0, 0.1),
                             make_case(1.43, 0.38, 0.84, 68.0, 117.0, -0.2)}) {
     std::vector<AeroCoefficients> results;
     for (int level = best; level >= 1; --level) {
-      dense::set_simd_level(level);
+      numerics::set_simd_level(level);
       AeroCoefficients cold, warm;
       std::thread([&] { cold = model.evaluate(c); }).join();  // a thread's cache starts empty
       std::thread([&] {
@@ -477,13 +477,13 @@ TEST(Determinism, SameBitsOnColdAndWarmCachesAndEveryInstructionSet) {
         }
         warm = model.evaluate(c);
       }).join();
-      EXPECT_TRUE(same_bits(cold, warm)) << "M " << c.mach << ", " << dense::simd_name();
+      EXPECT_TRUE(same_bits(cold, warm)) << "M " << c.mach << ", " << numerics::simd_name();
       results.push_back(cold);
     }
     for (std::size_t i = 1; i < results.size(); ++i)
       EXPECT_TRUE(same_bits(results[0], results[i])) << "M " << c.mach << ", level " << best - i;
   }
-  dense::set_simd_level(best);
+  numerics::set_simd_level(best);
 }
 
 // A low-supersonic strip that a flutter-boundary search met (the transonic

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <numerics/chebyshev.hpp>
+#include <numerics/complex_dense.hpp>
 #include <numerics/lanes.hpp>
 #include <numerics/padded_lu.hpp>
 #include <string>
@@ -111,20 +112,23 @@ struct Padded {
   cd get(int i, int j) const { return {re[i * row + j], im[i * row + j]}; }
 };
 
-TEST(NumericsPaddedLu, SolvesASystemWithAKnownSolution) {
-  const int n = 37, rhs = 2;
-  EXPECT_EQ(astromic::numerics::padded_row_length(n, rhs), 40u);
+// Solves A X = B for a known X. A is deterministic, well-conditioned but
+// non-symmetric, with zero first pivots (the pivoting must swap rows); with
+// `blocks` > 0 it is block lower triangular with blocks of that size (most
+// multipliers zero, the rows the LU skips).
+void expect_known_solution(int n, int rhs, int blocks) {
   Padded m(n, rhs);
   std::vector<cd> a(n * n), x(n * rhs);
-  // A deterministic, well-conditioned but non-symmetric matrix whose first
-  // pivots are zero (the pivoting must swap rows).
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
-      a[i * n + j] = (i == j && i > 1 ? cd(4.0, 1.0) : cd(0.0)) +
-                     cd(std::sin(1.3 * i + 0.7 * j), std::cos(0.4 * i * j)) / std::sqrt(n);
+      a[i * n + j] = (blocks > 0 && j / blocks > i / blocks)
+                         ? cd(0.0)
+                         : (i == j && i > 1 ? cd(4.0, 1.0) : cd(0.0)) +
+                               cd(std::sin(1.3 * i + 0.7 * j), std::cos(0.4 * i * j)) /
+                                   std::sqrt(blocks > 0 ? blocks : n);
   a[0] = 0.0;
   for (int i = 0; i < n; ++i)
-    for (int c = 0; c < rhs; ++c) x[i * rhs + c] = cd(1.0 + i, c - 0.5 * i);
+    for (int c = 0; c < rhs; ++c) x[i * rhs + c] = cd(1.0 + i % 40, c - 0.5 * (i % 40));
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) m.set(i, j, a[i * n + j]);
     for (int c = 0; c < rhs; ++c) {
@@ -136,10 +140,24 @@ TEST(NumericsPaddedLu, SolvesASystemWithAKnownSolution) {
   ASSERT_TRUE(astromic::numerics::solve_padded(m.re, m.im, n, rhs, static_cast<int>(m.row)));
   for (int i = 0; i < n; ++i)
     for (int c = 0; c < rhs; ++c)
-      EXPECT_LT(std::abs(m.get(i, n + c) - x[i * rhs + c]), 1e-11 * (1.0 + i)) << i << "," << c;
+      EXPECT_LT(std::abs(m.get(i, n + c) - x[i * rhs + c]), 1e-11 * (1.0 + i % 40))
+          << "n " << n << ", " << i << "," << c;
 }
 
-TEST(NumericsPaddedLu, RefusesSingularAndOversizedSystems) {
+TEST(NumericsPaddedLu, SolvesASystemWithAKnownSolution) {
+  EXPECT_EQ(astromic::numerics::padded_row_length(37, 2), 40u);
+  expect_known_solution(37, 2, 0);
+}
+
+// Rows longer than any fixed buffer (the supersonic cascade's systems reach
+// 600 unknowns and wake solves thousands of right-hand sides), and a block
+// lower triangular matrix whose zero multipliers the LU skips.
+TEST(NumericsPaddedLu, SolvesLargeAndBlockTriangularSystems) {
+  expect_known_solution(300, 70, 0);
+  expect_known_solution(63, 5, 7);
+}
+
+TEST(NumericsPaddedLu, RefusesSingularAndNonFiniteSystems) {
   const int n = 5;
   Padded m(n, 1);
   for (int i = 0; i < n; ++i)
@@ -150,8 +168,75 @@ TEST(NumericsPaddedLu, RefusesSingularAndOversizedSystems) {
   nan.set(0, 0, cd(std::nan(""), 0.0));
   nan.set(1, 1, 1.0);
   EXPECT_FALSE(astromic::numerics::solve_padded(nan.re, nan.im, 2, 1, static_cast<int>(nan.row)));
-  EXPECT_FALSE(astromic::numerics::solve_padded(
-      nullptr, nullptr, 300, 2, static_cast<int>(astromic::numerics::padded_row_length(300, 2))));
+}
+
+// The even/odd split of a geometric Chebyshev series: even +- u odd at
+// w = 2 u^2 - 1 is the series at +-u (closed form above).
+TEST(NumericsChebyshev, EvenOddSumsGiveTheSeriesAtPlusAndMinusU) {
+  const double r = 0.4;
+  const int nc = 45;  // rest below 0.4^45 ~ 1e-18
+  const cd scale(-0.5, 2.0);
+  std::vector<double> a_r(nc), a_i(nc);
+  for (int m = 0; m < nc; ++m) {
+    const double doubled = m == 0 ? 2.0 : 1.0;  // the series is a_0 / 2 + ...
+    a_r[m] = doubled * scale.real() * std::pow(r, m);
+    a_i[m] = doubled * scale.imag() * std::pow(r, m);
+  }
+  const std::size_t count = 19;  // whole vectors and a tail on every instruction set
+  std::vector<double> u(count), w(count), er(count), ei(count), o_r(count), oi(count);
+  for (std::size_t q = 0; q < count; ++q) {
+    u[q] = static_cast<double>(q) / (count - 1);
+    w[q] = 2.0 * u[q] * u[q] - 1.0;
+  }
+  astromic::numerics::chebyshev_even_odd_sums(a_r.data(), a_i.data(), nc, w.data(), count,
+                                              er.data(), ei.data(), o_r.data(), oi.data());
+  for (std::size_t q = 0; q < count; ++q) {
+    const cd even(er[q], ei[q]), odd(o_r[q], oi[q]);
+    EXPECT_LT(std::abs(even + u[q] * odd - scale * geometric_chebyshev(r, u[q])), 1e-14) << q;
+    EXPECT_LT(std::abs(even - u[q] * odd - scale * geometric_chebyshev(r, -u[q])), 1e-14) << q;
+  }
+}
+
+// Complex products against the textbook triple loop, with leading
+// dimensions larger than the rows, an odd row count (a scalar tail on
+// every instruction set) and accumulation.
+TEST(NumericsComplexDense, ProductAndScaledSumMatchTheTextbookLoops) {
+  const int m = 13, n = 3, k = 5, lda = 15, ldb = 6, ldc = 14;
+  const cd alpha(0.75, -0.5);
+  std::vector<cd> a(lda * k), b(ldb * n), c(ldc * n), expected(ldc * n);
+  for (std::size_t i = 0; i < a.size(); ++i) a[i] = cd(std::sin(0.3 * i), std::cos(0.7 * i));
+  for (std::size_t i = 0; i < b.size(); ++i) b[i] = cd(1.0 / (1.0 + i), std::sin(1.1 * i));
+  for (std::size_t i = 0; i < c.size(); ++i) c[i] = expected[i] = cd(0.1 * i, -0.2);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < m; ++i)
+      for (int l = 0; l < k; ++l) expected[i + j * ldc] += alpha * a[i + l * lda] * b[l + j * ldb];
+  astromic::numerics::complex_multiply(m, n, k, alpha, a.data(), lda, b.data(), ldb, true, c.data(),
+                                       ldc);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < m; ++i)
+      EXPECT_LT(std::abs(c[i + j * ldc] - expected[i + j * ldc]), 1e-14) << i << "," << j;
+  astromic::numerics::complex_multiply(m, n, k, alpha, a.data(), lda, b.data(), ldb, false,
+                                       c.data(), ldc);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < m; ++i)
+      EXPECT_LT(std::abs(c[i + j * ldc] - (expected[i + j * ldc] - cd(0.1 * (i + j * ldc), -0.2))),
+                1e-14);
+  std::vector<cd> target(b), source(a.begin(), a.begin() + 17);
+  target.resize(17, cd(2.0, 1.0));
+  std::vector<cd> sum(target);
+  for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += alpha * source[i];
+  astromic::numerics::complex_add_scaled(target.data(), alpha, source.data(), target.size());
+  for (std::size_t i = 0; i < sum.size(); ++i) EXPECT_LT(std::abs(target[i] - sum[i]), 1e-15);
+}
+
+// set_simd_level switches the library's functions and caps at the processor.
+TEST(NumericsLanes, SetSimdLevelSwitchesAndCaps) {
+  const int level = astromic::numerics::simd_level();
+  EXPECT_EQ(astromic::numerics::set_simd_level(1), 1);
+  EXPECT_STREQ(astromic::numerics::simd_name(), "baseline");
+  EXPECT_LE(astromic::numerics::set_simd_level(9), 3);
+  astromic::numerics::set_simd_level(level);
+  EXPECT_EQ(astromic::numerics::simd_level(), level);
 }
 
 TEST(NumericsLanes, NamesTheInstructionSetInUse) {

@@ -31,6 +31,18 @@ void chebyshev_coefficients(const std::complex<double>* values, int m, double* c
 void chebyshev_sum(const double* coef_r, const double* coef_i, int degree, const double* u,
                    double* out_r, double* out_i, std::size_t count);
 
+/// A series sum_m a_m T_m(u) split into its even and odd halves at points
+/// given by w = 2 u^2 - 1: even[q] = sum_l a_2l T_l(w[q]) and odd[q] =
+/// sum_l a_2l+1 V_l(w[q]) (V the third-kind polynomials, T_2l+1(u) =
+/// u V_l(w)), so that sum a_m T_m(+-u) = even +- u odd: one recurrence of
+/// half the length serves u and -u. Coefficients a_0..a_{nc-1} (real and
+/// imaginary parts apart, a_0 doubled, i.e. the series is a_0/2 + ...), by
+/// Clenshaw's recurrence, points in vector lanes. Same bits on every
+/// instruction set.
+void chebyshev_even_odd_sums(const double* a_re, const double* a_im, int nc, const double* w,
+                             std::size_t count, double* even_re, double* even_im, double* odd_re,
+                             double* odd_im);
+
 /// out[i] += column[i] * (value_r + i value_i), i < size, vectorised.
 void add_scaled_column(const double* column, double value_r, double value_i, double* out_r,
                        double* out_i, std::size_t size);

@@ -43,6 +43,11 @@ using Vec = typename VectorOf<L>::type;
 int simd_level();
 /// "avx512", "avx2" or "baseline" for simd_level().
 const char* simd_name();
+/// For tests: use `level` from now on (capped at what the processor has);
+/// returns the level in use. The library's functions pick their version at
+/// every call and follow it; a caller that keeps ASTROMIC_NUMERICS_PICK's
+/// result in a static keeps the version it picked first.
+int set_simd_level(int level);
 
 /// A vector from its doubles (an unaligned load; an out-parameter, because a
 /// by-value vector result has another ABI in other instruction sets).

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
 
 namespace astromic::numerics {
 
@@ -13,14 +14,15 @@ namespace astromic::numerics {
 /// vectors of kMaxLanes (every instruction set sees the same layout).
 std::size_t padded_row_length(int n, int rhs);
 
-/// The longest row solve_padded accepts (n + rhs up to 256).
-inline constexpr int kMaxPaddedRow = 256;
+/// The first 64-byte aligned double of `storage`, grown so that `count`
+/// doubles follow it (their values unspecified): scratch rows for solve_padded.
+double* aligned_doubles(std::vector<double>& storage, std::size_t count);
 
 /// Solves A X = B for [A | B] (n rows of row_length doubles in `re` and `im`,
 /// row_length = padded_row_length(n, rhs), the padding zero; `re` and `im`
 /// 64-byte aligned). X replaces B; A is left unspecified (its LU factors,
-/// rows pivoted). Returns false if A is singular, a pivot is not finite or
-/// row_length exceeds kMaxPaddedRow. The back substitution reduces its dot
+/// rows pivoted). Returns false if A is singular or a pivot is not finite.
+/// Rows whose multiplier is zero are skipped. The back substitution reduces its dot
 /// products as eight partial sums in a fixed tree, so that all instruction
 /// sets give the same bits.
 bool solve_padded(double* re, double* im, int n, int rhs, int row_length);

@@ -4,8 +4,8 @@
 // thread), the solve per phase and the loads.
 #include <Eigen/Dense>
 #include <array>
-#include <cstdlib>
 #include <astromic/errors.hpp>
+#include <cstdlib>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -126,6 +126,42 @@ void multiply_add(Complex alpha, const A& a, const B& b, bool accumulate, C&& c)
       static_cast<int>(a.rows()), static_cast<int>(b.cols()), static_cast<int>(a.cols()), alpha,
       a.data(), static_cast<int>(a.outerStride()), b.data(), static_cast<int>(b.outerStride()),
       accumulate, c.data(), static_cast<int>(c.outerStride()));
+}
+
+// c = a b where a has a staircase of exact zeros: column l is zero above
+// row first_row[l] (the image rows, where node i reaches only upstream of
+// its Mach line). Column groups skip their zero rows; every entry of c
+// receives the same terms in the same order as in the full product, less
+// the exact zeros, so the result is the full product's.
+void multiply_staircase(const Eigen::MatrixXcd& a, const Eigen::Ref<const Eigen::MatrixXcd>& b,
+                        Eigen::MatrixXcd& c) {
+  const int rows = static_cast<int>(a.rows()), inner = static_cast<int>(a.cols());
+  c.setZero(rows, b.cols());
+  constexpr int kGroup = 8;
+  for (int l0 = 0; l0 < inner; l0 += kGroup) {
+    const int width = std::min(kGroup, inner - l0);
+    int top = rows;
+    for (int l = l0; l < l0 + width; ++l) {
+      int first = 0;
+      while (first < rows && a(first, l) == Complex(0.0)) ++first;
+      top = std::min(top, first);
+    }
+    if (top == rows) continue;
+    multiply_add(1.0, a.block(top, l0, rows - top, width), b.middleRows(l0, width), true,
+                 c.bottomRows(rows - top));
+  }
+}
+
+// c = a b where b is block lower triangular with square blocks of size p
+// (P^{-1}): column block J of c needs the rows of b from block J on only.
+void multiply_block_lower(const Eigen::Ref<const Eigen::MatrixXcd>& a, const Eigen::MatrixXcd& b,
+                          int p, Eigen::Ref<Eigen::MatrixXcd> c) {
+  const int n = static_cast<int>(b.cols());
+  for (int start = 0; start < n; start += p) {
+    const int width = std::min(p, n - start);
+    multiply_add(1.0, a.rightCols(n - start), b.block(start, start, n - start, width), false,
+                 c.middleCols(start, width));
+  }
 }
 
 // target.leftCols(source.cols()) += factor * source, same row count
@@ -362,8 +398,8 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
   out->response.resize(nt, nb);
   out->response.topRows(nb) = out->from_p;
   if (nt > nb)
-    multiply_add(1.0, all.bottomRows(nt - nb), out->from_p, false,
-                 out->response.bottomRows(nt - nb));
+    multiply_block_lower(all.bottomRows(nt - nb), out->from_p, p,
+                         out->response.bottomRows(nt - nb));
   Row row = Row::Zero(nt);
   std::vector<double> bessel_z(nt), bessel_j1(nt);
   for (int n : image_ids) {
@@ -482,9 +518,7 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
   if (contour) {
     for (auto& image : parts->images) {
       if (image.influence.size() == 0) {
-        image.influence.resize(nb, nb);
-        multiply_add(1.0, image.rows, parts->response.topRows(image.rows.cols()), false,
-                     image.influence);
+        multiply_staircase(image.rows, parts->response.topRows(image.rows.cols()), image.influence);
       }
       add_scaled(system, phase(image.n), image.influence);
     }

@@ -12,26 +12,27 @@ GaussRule make_gauss(int n) {
   GaussRule r;
   r.t.resize(n);
   r.w.resize(n);
+  // P_n(x) and its derivative by the three-term recurrence.
+  auto legendre = [n](double x, double& value, double& slope) {
+    double p0 = 1.0, p1 = x;
+    for (int k = 2; k <= n; ++k) {
+      const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
+      p0 = p1;
+      p1 = p2;
+    }
+    value = p1;
+    slope = n * (x * p1 - p0) / (x * x - 1.0);
+  };
   for (int i = 0; i < n; ++i) {
     double x = std::cos(kPi * (i + 0.75) / (n + 0.5));
     for (int it = 0; it < 100; ++it) {
-      double p0 = 1.0, p1 = x;
-      for (int k = 2; k <= n; ++k) {
-        const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      const double dp = n * (x * p1 - p0) / (x * x - 1.0);
-      const double dx = p1 / dp;
+      double value, dp;
+      legendre(x, value, dp);
+      const double dx = value / dp;
       x -= dx;
       if (std::abs(dx) < 1e-16) {
-        double q0 = 1.0, q1 = x;
-        for (int k = 2; k <= n; ++k) {
-          const double q2 = ((2.0 * k - 1.0) * x * q1 - (k - 1.0) * q0) / k;
-          q0 = q1;
-          q1 = q2;
-        }
-        const double dq = n * (x * q1 - q0) / (x * x - 1.0);
+        double dq;
+        legendre(x, value, dq);
         r.t[i] = x;
         r.w[i] = 2.0 / ((1.0 - x * x) * dq * dq);
         break;
@@ -117,7 +118,6 @@ double bessel_asymptotic(int order, double z) {
   return std::sqrt(2.0 / (kPi * z)) * (p * std::cos(chi) - q * std::sin(chi));
 }
 
-
 // J0(z) and J1(z) together: the two Clenshaw recurrences share the table
 // lookup and run interleaved.
 BesselPair bessel_j01(double z) {
@@ -144,10 +144,11 @@ double j1_over_z(double z, double j1) {
 }
 double j1_over_z(double z) { return j1_over_z(z, z < 1e-3 ? 0.0 : bessel_j01(z).j1); }
 
-// J0 and J1 at n points. The Clenshaw recurrences are latency-bound, so four
-// independent ones are run interleaved (same arithmetic as bessel_j01).
-void bessel_j01_many(const double* z, double* j0, double* j1, int n) {
-  constexpr int kLanes = 4;
+// J1 and, with kWithJ0, J0 at n points. The Clenshaw recurrences are
+// latency-bound, so kLanes independent ones run interleaved (the same
+// arithmetic as bessel_j01).
+template <int kLanes, bool kWithJ0>
+void bessel_many(const double* z, double* j0, double* j1, int n) {
   const double* coefficients = bessel_table().c.data();
   int i = 0;
   for (; i + kLanes <= n; i += kLanes) {
@@ -156,7 +157,7 @@ void bessel_j01_many(const double* z, double* j0, double* j1, int n) {
     if (!tabulated) {
       for (int l = 0; l < kLanes; ++l) {
         const BesselPair pair = bessel_j01(z[i + l]);
-        j0[i + l] = pair.j0;
+        if constexpr (kWithJ0) j0[i + l] = pair.j0;
         j1[i + l] = pair.j1;
       }
       continue;
@@ -170,56 +171,34 @@ void bessel_j01_many(const double* z, double* j0, double* j1, int n) {
     }
     for (int m = kChebDegree; m >= 1; --m) {
       for (int l = 0; l < kLanes; ++l) {
-        const double a0 = 2.0 * t[l] * a1[l] - a2[l] + c[l][2 * m];
+        if constexpr (kWithJ0) {
+          const double a0 = 2.0 * t[l] * a1[l] - a2[l] + c[l][2 * m];
+          a2[l] = a1[l];
+          a1[l] = a0;
+        }
         const double b0 = 2.0 * t[l] * b1[l] - b2[l] + c[l][2 * m + 1];
-        a2[l] = a1[l];
-        a1[l] = a0;
         b2[l] = b1[l];
         b1[l] = b0;
       }
     }
     for (int l = 0; l < kLanes; ++l) {
-      j0[i + l] = t[l] * a1[l] - a2[l] + c[l][0];
+      if constexpr (kWithJ0) j0[i + l] = t[l] * a1[l] - a2[l] + c[l][0];
       j1[i + l] = t[l] * b1[l] - b2[l] + c[l][1];
     }
   }
   for (; i < n; ++i) {
     const BesselPair pair = bessel_j01(z[i]);
-    j0[i] = pair.j0;
+    if constexpr (kWithJ0) j0[i] = pair.j0;
     j1[i] = pair.j1;
   }
 }
 
-// J1 alone at n points (the image rows need no J0): the same recurrence
-// as bessel_j01 for J1, eight interleaved.
+void bessel_j01_many(const double* z, double* j0, double* j1, int n) {
+  bessel_many<4, true>(z, j0, j1, n);
+}
+// The image rows need no J0: eight interleaved.
 void bessel_j1_many(const double* z, double* j1, int n) {
-  constexpr int kLanes = 8;
-  const double* coefficients = bessel_table().c.data();
-  int i = 0;
-  for (; i + kLanes <= n; i += kLanes) {
-    bool tabulated = true;
-    for (int l = 0; l < kLanes; ++l) tabulated = tabulated && z[i + l] < kTableEnd;
-    if (!tabulated) {
-      for (int l = 0; l < kLanes; ++l) j1[i + l] = bessel_j01(z[i + l]).j1;
-      continue;
-    }
-    const double* c[kLanes];
-    double t[kLanes], b1[kLanes] = {}, b2[kLanes] = {};
-    for (int l = 0; l < kLanes; ++l) {
-      const int iv = static_cast<int>(z[i + l] * kIntervalsPerUnit);
-      t[l] = 2.0 * (z[i + l] * kIntervalsPerUnit - iv) - 1.0;
-      c[l] = coefficients + static_cast<std::size_t>(iv * kCoefficients * 2 + 1);
-    }
-    for (int m = kChebDegree; m >= 1; --m) {
-      for (int l = 0; l < kLanes; ++l) {
-        const double b0 = 2.0 * t[l] * b1[l] - b2[l] + c[l][2 * m];
-        b2[l] = b1[l];
-        b1[l] = b0;
-      }
-    }
-    for (int l = 0; l < kLanes; ++l) j1[i + l] = t[l] * b1[l] - b2[l] + c[l][0];
-  }
-  for (; i < n; ++i) j1[i] = bessel_j01(z[i]).j1;
+  bessel_many<8, false>(z, nullptr, j1, n);
 }
 
 // kernel_h0 at n radii r[i], through bessel_j01_many.

@@ -65,23 +65,12 @@ template <int L>
     }
   }
 }
-[[gnu::target("arch=x86-64-v4")]] void chebyshev_sum_avx512(const double* coef_r,
-                                                            const double* coef_i, int degree,
-                                                            const double* u, double* out_r,
-                                                            double* out_i, std::size_t count) {
-  chebyshev_sum_body<8>(coef_r, coef_i, degree, u, out_r, out_i, count);
-}
-[[gnu::target("arch=x86-64-v3")]] void chebyshev_sum_avx2(const double* coef_r,
-                                                          const double* coef_i, int degree,
-                                                          const double* u, double* out_r,
-                                                          double* out_i, std::size_t count) {
-  chebyshev_sum_body<4>(coef_r, coef_i, degree, u, out_r, out_i, count);
-}
-void chebyshev_sum_baseline(const double* coef_r, const double* coef_i, int degree, const double* u,
-                            double* out_r, double* out_i, std::size_t count) {
-  chebyshev_sum_body<2>(coef_r, coef_i, degree, u, out_r, out_i, count);
-}
+ASTROMIC_NUMERICS_VERSIONS(void, chebyshev_sum, chebyshev_sum_body,
+                           (const double* coef_r, const double* coef_i, int degree, const double* u,
+                            double* out_r, double* out_i, std::size_t count),
+                           (coef_r, coef_i, degree, u, out_r, out_i, count))
 
+template <int L>
 [[gnu::always_inline]] inline void add_scaled_column_body(const double* __restrict column,
                                                           double value_r, double value_i,
                                                           double* __restrict out_r,
@@ -92,25 +81,15 @@ void chebyshev_sum_baseline(const double* coef_r, const double* coef_i, int degr
     out_i[n] += column[n] * value_i;
   }
 }
-[[gnu::target("arch=x86-64-v4")]] void add_scaled_column_avx512(const double* column,
-                                                                double value_r, double value_i,
-                                                                double* out_r, double* out_i,
-                                                                std::size_t size) {
-  add_scaled_column_body(column, value_r, value_i, out_r, out_i, size);
-}
-[[gnu::target("arch=x86-64-v3")]] void add_scaled_column_avx2(const double* column, double value_r,
-                                                              double value_i, double* out_r,
-                                                              double* out_i, std::size_t size) {
-  add_scaled_column_body(column, value_r, value_i, out_r, out_i, size);
-}
-void add_scaled_column_baseline(const double* column, double value_r, double value_i, double* out_r,
-                                double* out_i, std::size_t size) {
-  add_scaled_column_body(column, value_r, value_i, out_r, out_i, size);
-}
+ASTROMIC_NUMERICS_VERSIONS(void, add_scaled_column, add_scaled_column_body,
+                           (const double* column, double value_r, double value_i, double* out_r,
+                            double* out_i, std::size_t size),
+                           (column, value_r, value_i, out_r, out_i, size))
 
 // Clenshaw in w for the even (T_l) and odd (V_l) halves of the series at
-// once, L points per vector, the recurrences in registers. Per point the
-// arithmetic is that of the scalar tail, so all versions agree bit for bit.
+// once, L points per vector, the recurrences in registers. The last,
+// partial vector is padded with zeros and only its valid lanes stored:
+// every point gets the same lane-wise arithmetic, on every instruction set.
 template <int L>
 [[gnu::always_inline]] inline void even_odd_body(const double* a_re, const double* a_im, int nc,
                                                  const double* w, std::size_t count,
@@ -119,77 +98,45 @@ template <int L>
   using V = Vec<L>;
   const int top_even = 2 * ((nc - 1) / 2), top_odd = 1 + 2 * ((nc - 2) / 2);
   const double a1_re = nc > 1 ? a_re[1] : 0.0, a1_im = nc > 1 ? a_im[1] : 0.0;
-  std::size_t q = 0;
-  for (; q + L <= count; q += L) {
+  for (std::size_t q = 0; q < count; q += L) {
+    const std::size_t valid = std::min<std::size_t>(L, count - q);
+    double padded[L] = {};
+    std::copy(w + q, w + q + valid, padded);
     V wv;
-    load_lanes(wv, w + q);
+    load_lanes(wv, valid == L ? w + q : padded);
     const V two_w = wv + wv;
+    // Clenshaw over every other coefficient from `top` down to `last`.
+    auto recurrence = [&](int top, int last, V& b1r, V& b1i, V& b2r, V& b2i) {
+      for (int m = top; m >= last; m -= 2) {
+        const V nr = (two_w * b1r + a_re[m]) - b2r;
+        const V ni = (two_w * b1i + a_im[m]) - b2i;
+        b2r = b1r;
+        b2i = b1i;
+        b1r = nr;
+        b1i = ni;
+      }
+    };
     V e1r{}, e1i{}, e2r{}, e2i{}, o1r{}, o1i{}, o2r{}, o2i{};
-    for (int m = top_even; m >= 2; m -= 2) {
-      const V nr = (two_w * e1r + a_re[m]) - e2r;
-      const V ni = (two_w * e1i + a_im[m]) - e2i;
-      e2r = e1r;
-      e2i = e1i;
-      e1r = nr;
-      e1i = ni;
-    }
-    for (int m = top_odd; m >= 3; m -= 2) {
-      const V nr = (two_w * o1r + a_re[m]) - o2r;
-      const V ni = (two_w * o1i + a_im[m]) - o2i;
-      o2r = o1r;
-      o2i = o1i;
-      o1r = nr;
-      o1i = ni;
-    }
+    recurrence(top_even, 2, e1r, e1i, e2r, e2i);
+    recurrence(top_odd, 3, o1r, o1i, o2r, o2i);
     // sum c_l phi_l = c_0 + b_1 phi_1 - b_2: phi_1 = T_1(w) = w (even part,
     // c_0 = a_0 / 2), V_1(w) = 2 w - 1 (odd part, c_0 = a_1).
     const V v1 = two_w - 1.0;
-    store_lanes(even_re + q, V((wv * e1r + 0.5 * a_re[0]) - e2r));
-    store_lanes(even_im + q, V((wv * e1i + 0.5 * a_im[0]) - e2i));
-    store_lanes(odd_re + q, V((v1 * o1r + a1_re) - o2r));
-    store_lanes(odd_im + q, V((v1 * o1i + a1_im) - o2i));
-  }
-  for (; q < count; ++q) {
-    const double wv = w[q], two_w = wv + wv;
-    double e1r = 0, e1i = 0, e2r = 0, e2i = 0, o1r = 0, o1i = 0, o2r = 0, o2i = 0;
-    for (int m = top_even; m >= 2; m -= 2) {
-      const double nr = (two_w * e1r + a_re[m]) - e2r;
-      const double ni = (two_w * e1i + a_im[m]) - e2i;
-      e2r = e1r;
-      e2i = e1i;
-      e1r = nr;
-      e1i = ni;
+    const V results[4] = {(wv * e1r + 0.5 * a_re[0]) - e2r, (wv * e1i + 0.5 * a_im[0]) - e2i,
+                          (v1 * o1r + a1_re) - o2r, (v1 * o1i + a1_im) - o2i};
+    double* const outputs[4] = {even_re, even_im, odd_re, odd_im};
+    for (int r = 0; r < 4; ++r) {
+      if (valid == L)
+        store_lanes(outputs[r] + q, results[r]);
+      else
+        for (std::size_t l = 0; l < valid; ++l) outputs[r][q + l] = results[r][l];
     }
-    for (int m = top_odd; m >= 3; m -= 2) {
-      const double nr = (two_w * o1r + a_re[m]) - o2r;
-      const double ni = (two_w * o1i + a_im[m]) - o2i;
-      o2r = o1r;
-      o2i = o1i;
-      o1r = nr;
-      o1i = ni;
-    }
-    const double v1 = two_w - 1.0;
-    even_re[q] = (wv * e1r + 0.5 * a_re[0]) - e2r;
-    even_im[q] = (wv * e1i + 0.5 * a_im[0]) - e2i;
-    odd_re[q] = (v1 * o1r + a1_re) - o2r;
-    odd_im[q] = (v1 * o1i + a1_im) - o2i;
   }
 }
-[[gnu::target("arch=x86-64-v4")]] void even_odd_avx512(const double* a_re, const double* a_im,
-                                                       int nc, const double* w, std::size_t count,
-                                                       double* er, double* ei, double* orr,
-                                                       double* oi) {
-  even_odd_body<8>(a_re, a_im, nc, w, count, er, ei, orr, oi);
-}
-[[gnu::target("arch=x86-64-v3")]] void even_odd_avx2(const double* a_re, const double* a_im, int nc,
-                                                     const double* w, std::size_t count, double* er,
-                                                     double* ei, double* orr, double* oi) {
-  even_odd_body<4>(a_re, a_im, nc, w, count, er, ei, orr, oi);
-}
-void even_odd_baseline(const double* a_re, const double* a_im, int nc, const double* w,
-                       std::size_t count, double* er, double* ei, double* orr, double* oi) {
-  even_odd_body<2>(a_re, a_im, nc, w, count, er, ei, orr, oi);
-}
+ASTROMIC_NUMERICS_VERSIONS(void, even_odd, even_odd_body,
+                           (const double* a_re, const double* a_im, int nc, const double* w,
+                            std::size_t count, double* er, double* ei, double* orr, double* oi),
+                           (a_re, a_im, nc, w, count, er, ei, orr, oi))
 
 }  // namespace
 

@@ -129,32 +129,14 @@ template <int L>
   }
 }
 
-[[gnu::target("arch=x86-64-v4")]] void multiply_avx512(int m, int n, int k, Complex alpha,
-                                                       const Complex* a, int lda, const Complex* b,
-                                                       int ldb, bool acc, Complex* c, int ldc) {
-  multiply_body<8>(m, n, k, alpha, a, lda, b, ldb, acc, c, ldc);
-}
-[[gnu::target("arch=x86-64-v3")]] void multiply_avx2(int m, int n, int k, Complex alpha,
-                                                     const Complex* a, int lda, const Complex* b,
-                                                     int ldb, bool acc, Complex* c, int ldc) {
-  multiply_body<4>(m, n, k, alpha, a, lda, b, ldb, acc, c, ldc);
-}
-void multiply_baseline(int m, int n, int k, Complex alpha, const Complex* a, int lda,
-                       const Complex* b, int ldb, bool acc, Complex* c, int ldc) {
-  multiply_body<2>(m, n, k, alpha, a, lda, b, ldb, acc, c, ldc);
-}
+ASTROMIC_NUMERICS_VERSIONS(void, multiply, multiply_body,
+                           (int m, int n, int k, Complex alpha, const Complex* a, int lda,
+                            const Complex* b, int ldb, bool acc, Complex* c, int ldc),
+                           (m, n, k, alpha, a, lda, b, ldb, acc, c, ldc))
 
-[[gnu::target("arch=x86-64-v4")]] void axpy_avx512(double* c, const double* a, Complex z,
-                                                   std::size_t doubles) {
-  axpy_body<8>(c, a, z, doubles);
-}
-[[gnu::target("arch=x86-64-v3")]] void axpy_avx2(double* c, const double* a, Complex z,
-                                                 std::size_t doubles) {
-  axpy_body<4>(c, a, z, doubles);
-}
-void axpy_baseline(double* c, const double* a, Complex z, std::size_t doubles) {
-  axpy_body<2>(c, a, z, doubles);
-}
+ASTROMIC_NUMERICS_VERSIONS(void, axpy, axpy_body,
+                           (double* c, const double* a, Complex z, std::size_t doubles),
+                           (c, a, z, doubles))
 
 }  // namespace
 

@@ -115,17 +115,9 @@ template <int L>
   }
   return true;
 }
-[[gnu::target("arch=x86-64-v4")]] bool solve_padded_avx512(double* re, double* im, int n, int rhs,
-                                                           int row_length) {
-  return solve_padded_body<8>(re, im, n, rhs, row_length);
-}
-[[gnu::target("arch=x86-64-v3")]] bool solve_padded_avx2(double* re, double* im, int n, int rhs,
-                                                         int row_length) {
-  return solve_padded_body<4>(re, im, n, rhs, row_length);
-}
-bool solve_padded_baseline(double* re, double* im, int n, int rhs, int row_length) {
-  return solve_padded_body<2>(re, im, n, rhs, row_length);
-}
+ASTROMIC_NUMERICS_VERSIONS(bool, solve_padded, solve_padded_body,
+                           (double* re, double* im, int n, int rhs, int row_length),
+                           (re, im, n, rhs, row_length))
 
 }  // namespace
 

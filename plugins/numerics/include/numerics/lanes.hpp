@@ -73,8 +73,18 @@ template <typename V>
 
 }  // namespace astromic::numerics
 
+/// Defines name_avx512, name_avx2 and name_baseline, each calling
+/// body<8>, body<4> or body<2> (an always_inline template over the lane
+/// count) with `args`: `params` is the parenthesised parameter list, `args`
+/// the parenthesised argument list.
+#define ASTROMIC_NUMERICS_VERSIONS(result, name, body, params, args)                     \
+  [[gnu::target("arch=x86-64-v4")]] result name##_avx512 params { return body<8> args; } \
+  [[gnu::target("arch=x86-64-v3")]] result name##_avx2 params { return body<4> args; }   \
+  result name##_baseline params { return body<2> args; }
+
 /// The version of `name` (name_avx512, name_avx2, name_baseline) for the
-/// processor; keep the result in a function-local static.
+/// processor (the library's functions pick at every call, so that
+/// set_simd_level applies; a caller may keep the result in a static).
 #define ASTROMIC_NUMERICS_PICK(name)                          \
   (::astromic::numerics::simd_level() == 3   ? &name##_avx512 \
    : ::astromic::numerics::simd_level() == 2 ? &name##_avx2   \

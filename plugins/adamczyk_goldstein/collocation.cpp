@@ -5,12 +5,17 @@
 #include <Eigen/Dense>
 #include <array>
 #include <astromic/errors.hpp>
+#include <cstdlib>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
 
 #include "cascade_internal.hpp"
-#include "dense_kernels.hpp"
+#include "numerics/chebyshev.hpp"
+#include "numerics/complex_dense.hpp"
+#include "numerics/lanes.hpp"
+#include "numerics/padded_lu.hpp"
 
 namespace astromic::supersonic::detail {
 namespace {
@@ -83,27 +88,88 @@ double scaled_panel_length(const CascadeGeometry& g, double h0) {
   return h0 / std::max(1.0, omega_max / 3.0);
 }
 
-// Solves a x = b (b: one column per right-hand side) by LU with partial
-// pivoting, overwriting a and b with the solution (dense_kernels.hpp).
+// Solves a x = b (b: one column per right-hand side, replaced by x; a is
+// left unspecified) by the padded-row LU of plugins/numerics.
 void solve_in_place(Eigen::MatrixXcd& a, Eigen::MatrixXcd& b) {
-  if (!dense::solve(a, b))
+  const int n = static_cast<int>(a.rows()), rhs = static_cast<int>(b.cols());
+  const std::size_t row = numerics::padded_row_length(n, rhs);
+  // Split rows, 64-byte aligned (whole AVX-512 vectors), the padding zero.
+  thread_local std::vector<double> store;
+  const std::size_t doubles = row * static_cast<std::size_t>(n);
+  double* re = numerics::aligned_doubles(store, 2 * doubles);
+  double* im = re + doubles;
+  std::fill(re, re + 2 * doubles, 0.0);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      re[i * row + j] = a(i, j).real();
+      im[i * row + j] = a(i, j).imag();
+    }
+  for (int j = 0; j < rhs; ++j)
+    for (int i = 0; i < n; ++i) {
+      re[i * row + n + j] = b(i, j).real();
+      im[i * row + n + j] = b(i, j).imag();
+    }
+  bool finite = numerics::solve_padded(re, im, n, rhs, static_cast<int>(row));
+  for (int j = 0; j < rhs && finite; ++j)
+    for (int i = 0; i < n; ++i) {
+      b(i, j) = Complex(re[i * row + n + j], im[i * row + n + j]);
+      finite = finite && std::isfinite(b(i, j).real()) && std::isfinite(b(i, j).imag());
+    }
+  if (!finite)
     throw ConvergenceError("adamczyk_goldstein: singular or non-finite collocation system");
 }
 
 // c = alpha a b (+ c when accumulate) for column-major blocks (unit inner stride).
 template <class A, class B, class C>
 void multiply_add(Complex alpha, const A& a, const B& b, bool accumulate, C&& c) {
-  dense::multiply(static_cast<int>(a.rows()), static_cast<int>(b.cols()),
-                  static_cast<int>(a.cols()), alpha, a.data(), static_cast<int>(a.outerStride()),
-                  b.data(), static_cast<int>(b.outerStride()), accumulate, c.data(),
-                  static_cast<int>(c.outerStride()));
+  numerics::complex_multiply(
+      static_cast<int>(a.rows()), static_cast<int>(b.cols()), static_cast<int>(a.cols()), alpha,
+      a.data(), static_cast<int>(a.outerStride()), b.data(), static_cast<int>(b.outerStride()),
+      accumulate, c.data(), static_cast<int>(c.outerStride()));
+}
+
+// c = a b where a has a staircase of exact zeros: column l is zero above
+// row first_row[l] (the image rows, where node i reaches only upstream of
+// its Mach line). Column groups skip their zero rows; every entry of c
+// receives the same terms in the same order as in the full product, less
+// the exact zeros, so the result is the full product's.
+void multiply_staircase(const Eigen::MatrixXcd& a, const Eigen::Ref<const Eigen::MatrixXcd>& b,
+                        Eigen::MatrixXcd& c) {
+  const int rows = static_cast<int>(a.rows()), inner = static_cast<int>(a.cols());
+  c.setZero(rows, b.cols());
+  constexpr int kGroup = 8;
+  for (int l0 = 0; l0 < inner; l0 += kGroup) {
+    const int width = std::min(kGroup, inner - l0);
+    int top = rows;
+    for (int l = l0; l < l0 + width; ++l) {
+      int first = 0;
+      while (first < rows && a(first, l) == Complex(0.0)) ++first;
+      top = std::min(top, first);
+    }
+    if (top == rows) continue;
+    multiply_add(1.0, a.block(top, l0, rows - top, width), b.middleRows(l0, width), true,
+                 c.bottomRows(rows - top));
+  }
+}
+
+// c = a b where b is block lower triangular with square blocks of size p
+// (P^{-1}): column block J of c needs the rows of b from block J on only.
+void multiply_block_lower(const Eigen::Ref<const Eigen::MatrixXcd>& a, const Eigen::MatrixXcd& b,
+                          int p, Eigen::Ref<Eigen::MatrixXcd> c) {
+  const int n = static_cast<int>(b.cols());
+  for (int start = 0; start < n; start += p) {
+    const int width = std::min(p, n - start);
+    multiply_add(1.0, a.rightCols(n - start), b.block(start, start, n - start, width), false,
+                 c.middleCols(start, width));
+  }
 }
 
 // target.leftCols(source.cols()) += factor * source, same row count
 // (Eigen's expression for a complex scalar times a complex matrix was five
 // times slower than this loop here).
 void add_scaled(Eigen::MatrixXcd& target, Complex factor, const Eigen::MatrixXcd& source) {
-  dense::add_scaled(target.data(), factor, source.data(), static_cast<std::size_t>(source.size()));
+  numerics::complex_add_scaled(target.data(), factor, source.data(),
+                               static_cast<std::size_t>(source.size()));
 }
 
 // Blade pressure from the emitted downwash, p = (a + H * a) / beta, as a
@@ -215,8 +281,8 @@ void far_kernel_by_series(const SigmaFree& parts, const Mesh& mesh, const Eigen:
   even_im.resize(pairs);
   odd_re.resize(pairs);
   odd_im.resize(pairs);
-  dense::chebyshev_pairs(a_re.data(), a_im.data(), nc, parts.far_w.data(), pairs, even_re.data(),
-                         even_im.data(), odd_re.data(), odd_im.data());
+  numerics::chebyshev_even_odd_sums(a_re.data(), a_im.data(), nc, parts.far_w.data(), pairs,
+                                    even_re.data(), even_im.data(), odd_re.data(), odd_im.data());
   const int nb = mesh.n_blade();
   std::size_t q = 0;
   for (int j = 0; j < nb; ++j)
@@ -332,8 +398,8 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
   out->response.resize(nt, nb);
   out->response.topRows(nb) = out->from_p;
   if (nt > nb)
-    multiply_add(1.0, all.bottomRows(nt - nb), out->from_p, false,
-                 out->response.bottomRows(nt - nb));
+    multiply_block_lower(all.bottomRows(nt - nb), out->from_p, p,
+                         out->response.bottomRows(nt - nb));
   Row row = Row::Zero(nt);
   std::vector<double> bessel_z(nt), bessel_j1(nt);
   for (int n : image_ids) {
@@ -391,11 +457,13 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
 std::shared_ptr<SigmaFree> sigma_free(const CascadeGeometry& g, const Resolution& res,
                                       bool isolated) {
   struct Entry {
-    std::array<double, 10> key;
+    std::array<double, 12> key;
     std::shared_ptr<SigmaFree> value;
   };
   thread_local std::vector<Entry> cache;
-  const std::array<double, 10> key = {g.mach,
+  // Everything the cached parts depend on (the contour nodes and sharing
+  // too: the shared contour is part of them).
+  const std::array<double, 12> key = {g.mach,
                                       g.k,
                                       g.e,
                                       g.d,
@@ -404,6 +472,8 @@ std::shared_ptr<SigmaFree> sigma_free(const CascadeGeometry& g, const Resolution
                                       double(res.image_sum == ImageSum::contour),
                                       double(res.images),
                                       res.far_decay,
+                                      double(res.contour_nodes),
+                                      double(res.share_contour),
                                       double(isolated)};
   for (const Entry& e : cache)
     if (e.key == key) return e.value;
@@ -448,9 +518,7 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
   if (contour) {
     for (auto& image : parts->images) {
       if (image.influence.size() == 0) {
-        image.influence.resize(nb, nb);
-        multiply_add(1.0, image.rows, parts->response.topRows(image.rows.cols()), false,
-                     image.influence);
+        multiply_staircase(image.rows, parts->response.topRows(image.rows.cols()), image.influence);
       }
       add_scaled(system, phase(image.n), image.influence);
     }
@@ -477,8 +545,9 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
                    pole_corrections(g, *parts->generic, poles, correction))) {
       if (parts->far_exp.size() == 0) parts->far_exp = exponential_table(*parts->generic, rc);
       phase_weights(*parts->generic, g.sigma, weights);
-      dense::multiply(nc, 1, static_cast<int>(weights.size()), 1.0, parts->far_exp.data(), nc,
-                      weights.data(), static_cast<int>(weights.size()), false, kc.data(), nc);
+      numerics::complex_multiply(nc, 1, static_cast<int>(weights.size()), 1.0,
+                                 parts->far_exp.data(), nc, weights.data(),
+                                 static_cast<int>(weights.size()), false, kc.data(), nc);
       if (!serves)
         for (std::size_t q = 0; q < poles.size(); ++q)
           for (int c = 0; c < nc; ++c) kc[c] += correction[q] * exp_finite(poles[q] * rc[c]);

@@ -65,23 +65,12 @@ template <int L>
     }
   }
 }
-[[gnu::target("arch=x86-64-v4")]] void chebyshev_sum_avx512(const double* coef_r,
-                                                            const double* coef_i, int degree,
-                                                            const double* u, double* out_r,
-                                                            double* out_i, std::size_t count) {
-  chebyshev_sum_body<8>(coef_r, coef_i, degree, u, out_r, out_i, count);
-}
-[[gnu::target("arch=x86-64-v3")]] void chebyshev_sum_avx2(const double* coef_r,
-                                                          const double* coef_i, int degree,
-                                                          const double* u, double* out_r,
-                                                          double* out_i, std::size_t count) {
-  chebyshev_sum_body<4>(coef_r, coef_i, degree, u, out_r, out_i, count);
-}
-void chebyshev_sum_baseline(const double* coef_r, const double* coef_i, int degree, const double* u,
-                            double* out_r, double* out_i, std::size_t count) {
-  chebyshev_sum_body<2>(coef_r, coef_i, degree, u, out_r, out_i, count);
-}
+ASTROMIC_NUMERICS_VERSIONS(void, chebyshev_sum, chebyshev_sum_body,
+                           (const double* coef_r, const double* coef_i, int degree, const double* u,
+                            double* out_r, double* out_i, std::size_t count),
+                           (coef_r, coef_i, degree, u, out_r, out_i, count))
 
+template <int L>
 [[gnu::always_inline]] inline void add_scaled_column_body(const double* __restrict column,
                                                           double value_r, double value_i,
                                                           double* __restrict out_r,
@@ -92,21 +81,62 @@ void chebyshev_sum_baseline(const double* coef_r, const double* coef_i, int degr
     out_i[n] += column[n] * value_i;
   }
 }
-[[gnu::target("arch=x86-64-v4")]] void add_scaled_column_avx512(const double* column,
-                                                                double value_r, double value_i,
-                                                                double* out_r, double* out_i,
-                                                                std::size_t size) {
-  add_scaled_column_body(column, value_r, value_i, out_r, out_i, size);
+ASTROMIC_NUMERICS_VERSIONS(void, add_scaled_column, add_scaled_column_body,
+                           (const double* column, double value_r, double value_i, double* out_r,
+                            double* out_i, std::size_t size),
+                           (column, value_r, value_i, out_r, out_i, size))
+
+// Clenshaw in w for the even (T_l) and odd (V_l) halves of the series at
+// once, L points per vector, the recurrences in registers. The last,
+// partial vector is padded with zeros and only its valid lanes stored:
+// every point gets the same lane-wise arithmetic, on every instruction set.
+template <int L>
+[[gnu::always_inline]] inline void even_odd_body(const double* a_re, const double* a_im, int nc,
+                                                 const double* w, std::size_t count,
+                                                 double* even_re, double* even_im, double* odd_re,
+                                                 double* odd_im) {
+  using V = Vec<L>;
+  const int top_even = 2 * ((nc - 1) / 2), top_odd = 1 + 2 * ((nc - 2) / 2);
+  const double a1_re = nc > 1 ? a_re[1] : 0.0, a1_im = nc > 1 ? a_im[1] : 0.0;
+  for (std::size_t q = 0; q < count; q += L) {
+    const std::size_t valid = std::min<std::size_t>(L, count - q);
+    double padded[L] = {};
+    std::copy(w + q, w + q + valid, padded);
+    V wv;
+    load_lanes(wv, valid == L ? w + q : padded);
+    const V two_w = wv + wv;
+    // Clenshaw over every other coefficient from `top` down to `last`.
+    auto recurrence = [&](int top, int last, V& b1r, V& b1i, V& b2r, V& b2i) {
+      for (int m = top; m >= last; m -= 2) {
+        const V nr = (two_w * b1r + a_re[m]) - b2r;
+        const V ni = (two_w * b1i + a_im[m]) - b2i;
+        b2r = b1r;
+        b2i = b1i;
+        b1r = nr;
+        b1i = ni;
+      }
+    };
+    V e1r{}, e1i{}, e2r{}, e2i{}, o1r{}, o1i{}, o2r{}, o2i{};
+    recurrence(top_even, 2, e1r, e1i, e2r, e2i);
+    recurrence(top_odd, 3, o1r, o1i, o2r, o2i);
+    // sum c_l phi_l = c_0 + b_1 phi_1 - b_2: phi_1 = T_1(w) = w (even part,
+    // c_0 = a_0 / 2), V_1(w) = 2 w - 1 (odd part, c_0 = a_1).
+    const V v1 = two_w - 1.0;
+    const V results[4] = {(wv * e1r + 0.5 * a_re[0]) - e2r, (wv * e1i + 0.5 * a_im[0]) - e2i,
+                          (v1 * o1r + a1_re) - o2r, (v1 * o1i + a1_im) - o2i};
+    double* const outputs[4] = {even_re, even_im, odd_re, odd_im};
+    for (int r = 0; r < 4; ++r) {
+      if (valid == L)
+        store_lanes(outputs[r] + q, results[r]);
+      else
+        for (std::size_t l = 0; l < valid; ++l) outputs[r][q + l] = results[r][l];
+    }
+  }
 }
-[[gnu::target("arch=x86-64-v3")]] void add_scaled_column_avx2(const double* column, double value_r,
-                                                              double value_i, double* out_r,
-                                                              double* out_i, std::size_t size) {
-  add_scaled_column_body(column, value_r, value_i, out_r, out_i, size);
-}
-void add_scaled_column_baseline(const double* column, double value_r, double value_i, double* out_r,
-                                double* out_i, std::size_t size) {
-  add_scaled_column_body(column, value_r, value_i, out_r, out_i, size);
-}
+ASTROMIC_NUMERICS_VERSIONS(void, even_odd, even_odd_body,
+                           (const double* a_re, const double* a_im, int nc, const double* w,
+                            std::size_t count, double* er, double* ei, double* orr, double* oi),
+                           (a_re, a_im, nc, w, count, er, ei, orr, oi))
 
 }  // namespace
 
@@ -151,13 +181,20 @@ void chebyshev_coefficients(const std::complex<double>* values, int m, double* c
 
 void chebyshev_sum(const double* coef_r, const double* coef_i, int degree, const double* u,
                    double* out_r, double* out_i, std::size_t count) {
-  static const auto implementation = ASTROMIC_NUMERICS_PICK(chebyshev_sum);
+  const auto implementation = ASTROMIC_NUMERICS_PICK(chebyshev_sum);
   implementation(coef_r, coef_i, degree, u, out_r, out_i, count);
+}
+
+void chebyshev_even_odd_sums(const double* a_re, const double* a_im, int nc, const double* w,
+                             std::size_t count, double* even_re, double* even_im, double* odd_re,
+                             double* odd_im) {
+  const auto implementation = ASTROMIC_NUMERICS_PICK(even_odd);
+  implementation(a_re, a_im, nc, w, count, even_re, even_im, odd_re, odd_im);
 }
 
 void add_scaled_column(const double* column, double value_r, double value_i, double* out_r,
                        double* out_i, std::size_t size) {
-  static const auto implementation = ASTROMIC_NUMERICS_PICK(add_scaled_column);
+  const auto implementation = ASTROMIC_NUMERICS_PICK(add_scaled_column);
   implementation(column, value_r, value_i, out_r, out_i, size);
 }
 

@@ -43,6 +43,11 @@ using Vec = typename VectorOf<L>::type;
 int simd_level();
 /// "avx512", "avx2" or "baseline" for simd_level().
 const char* simd_name();
+/// For tests: use `level` from now on (capped at what the processor has);
+/// returns the level in use. The library's functions pick their version at
+/// every call and follow it; a caller that keeps ASTROMIC_NUMERICS_PICK's
+/// result in a static keeps the version it picked first.
+int set_simd_level(int level);
 
 /// A vector from its doubles (an unaligned load; an out-parameter, because a
 /// by-value vector result has another ABI in other instruction sets).
@@ -68,8 +73,18 @@ template <typename V>
 
 }  // namespace astromic::numerics
 
+/// Defines name_avx512, name_avx2 and name_baseline, each calling
+/// body<8>, body<4> or body<2> (an always_inline template over the lane
+/// count) with `args`: `params` is the parenthesised parameter list, `args`
+/// the parenthesised argument list.
+#define ASTROMIC_NUMERICS_VERSIONS(result, name, body, params, args)                     \
+  [[gnu::target("arch=x86-64-v4")]] result name##_avx512 params { return body<8> args; } \
+  [[gnu::target("arch=x86-64-v3")]] result name##_avx2 params { return body<4> args; }   \
+  result name##_baseline params { return body<2> args; }
+
 /// The version of `name` (name_avx512, name_avx2, name_baseline) for the
-/// processor; keep the result in a function-local static.
+/// processor (the library's functions pick at every call, so that
+/// set_simd_level applies; a caller may keep the result in a static).
 #define ASTROMIC_NUMERICS_PICK(name)                          \
   (::astromic::numerics::simd_level() == 3   ? &name##_avx512 \
    : ::astromic::numerics::simd_level() == 2 ? &name##_avx2   \

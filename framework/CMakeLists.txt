@@ -26,6 +26,8 @@ add_library(astromic_framework STATIC
   analyses/stability.cpp
   analyses/flutter_boundary.cpp
   analyses/stability_map.cpp
+  analyses/stability_map_breakpoints.cpp
+  analyses/stability_map_bytes.cpp
   analyses/section_comparison.cpp
   analyses/flutter_boundary_checks.cpp
   analyses/run_study.cpp

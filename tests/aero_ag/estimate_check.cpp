@@ -1,0 +1,103 @@
+// Checks the ladder's error estimate at its second rung against a much finer
+// discretisation on seeded random cases (the distribution of
+// compare_versions.cpp, one phase per case), and splits the estimate into
+// its blade part (6 against 7 nodes per panel, same contour) and its
+// contour part (8 against 9 contour nodes, same blade mesh). Not part of
+// ctest (a minute of CPU for 60 cases). Build it from the tree's root with
+// the plugin's flags (-O2 -fcx-limited-range -ffp-contract=off) from this
+// file, plugins/adamczyk_goldstein/*.cpp but ag_plugin.cpp and
+// ag_export.cpp, plugins/numerics/*.cpp and sdk/src/errors.cpp, with
+// -Iplugins/adamczyk_goldstein -Iplugins/numerics/include -Isdk/include and
+// Eigen's include directory, then run
+//   /tmp/estimate_check [COUNT] [SEED]
+//
+// Output: one line per case (values relative to max(1, max |l|)), then the
+// smallest and largest ratio of the estimate to the true error; exit 1 if
+// the estimate is below the true error on any case.
+#include <algorithm>
+#include <astromic/errors.hpp>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "supersonic_cascade.hpp"
+
+namespace {
+
+using astromic::AeroCase;
+using astromic::AeroCoefficients;
+using astromic::supersonic::Resolution;
+using astromic::supersonic::SupersonicCascade;
+
+// splitmix64, as in compare_versions.cpp.
+struct Stream {
+  std::uint64_t state;
+  double uniform(double lo, double hi) {
+    std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    z ^= z >> 31;
+    return lo + (hi - lo) * static_cast<double>(z >> 11) * 0x1.0p-53;
+  }
+};
+
+double max_diff(const AeroCoefficients& x, const AeroCoefficients& y) {
+  return std::max({std::abs(x.l_hh - y.l_hh), std::abs(x.l_ha - y.l_ha), std::abs(x.l_ah - y.l_ah),
+                   std::abs(x.l_aa - y.l_aa)});
+}
+double max_abs(const AeroCoefficients& x) {
+  return std::max({std::abs(x.l_hh), std::abs(x.l_ha), std::abs(x.l_ah), std::abs(x.l_aa)});
+}
+Resolution rung(int nodes, double panel, int contour) {
+  Resolution r;
+  r.nodes_per_panel = nodes;
+  r.max_panel_length = panel;
+  r.contour_nodes = contour;
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int count = argc > 1 ? std::stoi(argv[1]) : 60;
+  Stream rng{argc > 2 ? std::stoull(argv[2]) : 11};
+  double low = 1e300, high = 0.0;
+  AeroCase c;
+  for (int i = 0; i < count; ++i) {
+    c.mach = rng.uniform(1.05, 2.5);
+    const double axial = rng.uniform(0.3, 0.95);
+    c.stagger_rad = std::acos(axial / c.mach);
+    c.reduced_frequency = rng.uniform(0.02, 2.0);
+    c.gap_chord = rng.uniform(0.4, 2.0);
+    c.pivot = rng.uniform(-0.5, 0.5);
+    do {
+      c.ibpa_rad = rng.uniform(-M_PI, M_PI);
+    } while (SupersonicCascade::resonance_margin(c) < 0.02);
+    try {
+      const auto coarse = SupersonicCascade::evaluate_at(c, rung(6, 0.7, 8));
+      const auto second = SupersonicCascade::evaluate_at(c, rung(7, 0.7, 9));
+      const auto contour_only = SupersonicCascade::evaluate_at(c, rung(7, 0.7, 8));
+      const auto blade_only = SupersonicCascade::evaluate_at(c, rung(6, 0.7, 9));
+      const auto fine = SupersonicCascade::evaluate_at(c, rung(16, 0.18, 24));
+      const double scale = std::max(1.0, max_abs(fine));
+      const double truth = max_diff(second, fine) / scale;
+      const double estimate = max_diff(second, coarse) / scale;
+      std::printf(
+          "%3d M %.3f k %.3f s/c %.2f axial %.2f margin %.3f | true %.2e estimate %.2e | "
+          "contour part %.2e blade part %.2e\n",
+          i, c.mach, c.reduced_frequency, c.gap_chord, axial,
+          SupersonicCascade::resonance_margin(c), truth, estimate,
+          max_diff(second, contour_only) / scale, max_diff(second, blade_only) / scale);
+      if (truth > 0.0) {
+        low = std::min(low, estimate / truth);
+        high = std::max(high, estimate / truth);
+      }
+    } catch (const std::exception& e) {
+      std::printf("%3d error %s\n", i, e.what());
+    }
+  }
+  std::printf("estimate / true error: %.3g to %.3g\n", low, high);
+  return low < 1.0 ? 1 : 0;
+}

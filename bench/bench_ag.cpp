@@ -5,7 +5,10 @@
 //  - a 28-phase sweep at a new reduced frequency, per case, at both strips
 //    and over the paper's five supersonic design-point strips;
 //  - the screening instance (first discretisation only) on the same sweeps.
-// Figures of earlier versions: docs/theory/adamczyk-goldstein.md, CHANGELOG.md.
+// Targets (issue 23): a new strip at most 0.2 ms at the tip station and 1 ms
+// at the M 1.1 strip, at most 100 us per case in 28-phase sweeps (the
+// us_per_case counter). Current figures: docs/theory/adamczyk-goldstein.md
+// section 6; earlier versions: CHANGELOG.md.
 #include <benchmark/benchmark.h>
 
 #include <cmath>

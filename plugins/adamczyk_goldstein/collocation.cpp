@@ -109,7 +109,8 @@ void solve_in_place(Eigen::MatrixXcd& a, Eigen::MatrixXcd& b) {
       re[i * row + n + j] = b(i, j).real();
       im[i * row + n + j] = b(i, j).imag();
     }
-  bool finite = numerics::solve_padded(re, im, n, rhs, static_cast<int>(row));
+  bool finite = numerics::solve_padded(re, im, n, rhs, static_cast<int>(row),
+                                       numerics::PartialSums::in_position_order);
   for (int j = 0; j < rhs && finite; ++j)
     for (int i = 0; i < n; ++i) {
       b(i, j) = Complex(re[i * row + n + j], im[i * row + n + j]);

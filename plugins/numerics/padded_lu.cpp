@@ -25,7 +25,7 @@ namespace {
 // diagonal, where the entries are never read again.
 template <int L>
 [[gnu::always_inline]] inline bool solve_padded_body(double* flat_r, double* flat_i, int n, int rhs,
-                                                     int row_length) {
+                                                     int row_length, PartialSums order) {
   using Lanes = Vec<L>;
   Lanes* const re = reinterpret_cast<Lanes*>(flat_r);
   Lanes* const im = reinterpret_cast<Lanes*>(flat_i);
@@ -96,13 +96,22 @@ template <int L>
       double part_r[kMaxLanes], part_i[kMaxLanes];
       std::memcpy(part_r, sum_r, sizeof part_r);
       std::memcpy(part_i, sum_i, sizeof part_i);
-      for (int half = kMaxLanes / 2; half >= 1; half /= 2) {
-        for (int l = 0; l < half; ++l) {
-          part_r[l] += part_r[l + half];
-          part_i[l] += part_i[l + half];
+      double x_r = flat_r[at(i, c)], x_i = flat_i[at(i, c)];
+      if (order == PartialSums::tree) {
+        for (int half = kMaxLanes / 2; half >= 1; half /= 2) {
+          for (int l = 0; l < half; ++l) {
+            part_r[l] += part_r[l + half];
+            part_i[l] += part_i[l + half];
+          }
+        }
+        x_r -= part_r[0];
+        x_i -= part_i[0];
+      } else {
+        for (int l = 0; l < kMaxLanes; ++l) {
+          x_r -= part_r[l];
+          x_i -= part_i[l];
         }
       }
-      const double x_r = flat_r[at(i, c)] - part_r[0], x_i = flat_i[at(i, c)] - part_i[0];
       const double d_r = flat_r[at(i, i)], d_i = flat_i[at(i, i)];
       const double d2 = d_r * d_r + d_i * d_i;
       const double value_r = (x_r * d_r + x_i * d_i) / d2;
@@ -116,8 +125,9 @@ template <int L>
   return true;
 }
 ASTROMIC_NUMERICS_VERSIONS(bool, solve_padded, solve_padded_body,
-                           (double* re, double* im, int n, int rhs, int row_length),
-                           (re, im, n, rhs, row_length))
+                           (double* re, double* im, int n, int rhs, int row_length,
+                            PartialSums order),
+                           (re, im, n, rhs, row_length, order))
 
 }  // namespace
 
@@ -125,9 +135,9 @@ std::size_t padded_row_length(int n, int rhs) {
   return static_cast<std::size_t>((n + rhs + kMaxLanes - 1) / kMaxLanes * kMaxLanes);
 }
 
-bool solve_padded(double* re, double* im, int n, int rhs, int row_length) {
+bool solve_padded(double* re, double* im, int n, int rhs, int row_length, PartialSums order) {
   const auto implementation = ASTROMIC_NUMERICS_PICK(solve_padded);
-  return implementation(re, im, n, rhs, row_length);
+  return implementation(re, im, n, rhs, row_length, order);
 }
 
 }  // namespace astromic::numerics

@@ -23,8 +23,14 @@ double* aligned_doubles(std::vector<double>& storage, std::size_t count);
 /// 64-byte aligned). X replaces B; A is left unspecified (its LU factors,
 /// rows pivoted). Returns false if A is singular or a pivot is not finite.
 /// Rows whose multiplier is zero are skipped. The back substitution reduces its dot
-/// products as eight partial sums in a fixed tree, so that all instruction
-/// sets give the same bits.
-bool solve_padded(double* re, double* im, int n, int rhs, int row_length);
+/// products as eight partial sums (one per position modulo 8) whatever the
+/// vector length and subtracts them in a fixed `order`, so that all
+/// instruction sets give the same bits: added in a tree, then subtracted
+/// (smith_subsonic), or subtracted one by one in position order
+/// (adamczyk_goldstein). The two round differently; each caller keeps the
+/// order its published results were made with.
+enum class PartialSums { tree, in_position_order };
+bool solve_padded(double* re, double* im, int n, int rhs, int row_length,
+                  PartialSums order = PartialSums::tree);
 
 }  // namespace astromic::numerics

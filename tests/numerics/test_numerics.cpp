@@ -116,7 +116,9 @@ struct Padded {
 // non-symmetric, with zero first pivots (the pivoting must swap rows); with
 // `blocks` > 0 it is block lower triangular with blocks of that size (most
 // multipliers zero, the rows the LU skips).
-void expect_known_solution(int n, int rhs, int blocks) {
+void expect_known_solution(
+    int n, int rhs, int blocks,
+    astromic::numerics::PartialSums order = astromic::numerics::PartialSums::tree) {
   Padded m(n, rhs);
   std::vector<cd> a(n * n), x(n * rhs);
   for (int i = 0; i < n; ++i)
@@ -137,7 +139,7 @@ void expect_known_solution(int n, int rhs, int blocks) {
       m.set(i, n + c, b);
     }
   }
-  ASSERT_TRUE(astromic::numerics::solve_padded(m.re, m.im, n, rhs, static_cast<int>(m.row)));
+  ASSERT_TRUE(astromic::numerics::solve_padded(m.re, m.im, n, rhs, static_cast<int>(m.row), order));
   for (int i = 0; i < n; ++i)
     for (int c = 0; c < rhs; ++c)
       EXPECT_LT(std::abs(m.get(i, n + c) - x[i * rhs + c]), 1e-11 * (1.0 + i % 40))
@@ -147,6 +149,8 @@ void expect_known_solution(int n, int rhs, int blocks) {
 TEST(NumericsPaddedLu, SolvesASystemWithAKnownSolution) {
   EXPECT_EQ(astromic::numerics::padded_row_length(37, 2), 40u);
   expect_known_solution(37, 2, 0);
+  // The other order of the back substitution's final reduction.
+  expect_known_solution(37, 2, 0, astromic::numerics::PartialSums::in_position_order);
 }
 
 // Rows longer than any fixed buffer (the supersonic cascade's systems reach

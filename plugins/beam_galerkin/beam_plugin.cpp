@@ -48,44 +48,31 @@ BeamOptions parse_beam_options(const astromic::ParameterSet& parameters) {
 
 namespace {
 
-astromic::ParameterSpec make_spec(std::string name, astromic::ParameterType type,
-                                  astromic::ParameterValue default_value, double minimum,
-                                  double maximum, std::string description) {
-  // Strings are moved in: assigning literals to std::string members trips a
-  // GCC 12 -Wrestrict false positive at -O2.
-  astromic::ParameterSpec spec;
-  spec.name = std::move(name);
-  spec.type = type;
-  spec.unit = std::string(1, '1');
-  spec.default_value = std::move(default_value);
-  spec.minimum = minimum;
-  spec.maximum = maximum;
-  spec.description = std::move(description);
-  return spec;
-}
-
 std::vector<astromic::ParameterSpec> beam_parameters() {
   using astromic::ParameterType;
   std::vector<astromic::ParameterSpec> specs;
   const astromic::ParameterValue two = std::int64_t{2};
+  specs.push_back(astromic::parameter_spec(
+      "modes.flap", ParameterType::integer, "1", two, 1.0, 10.0,
+      "cantilever functions for the axial displacement u (family flap; paper: 2)"));
+  specs.push_back(astromic::parameter_spec(
+      "modes.edge", ParameterType::integer, "1", two, 1.0, 10.0,
+      "cantilever functions for the in-plane displacement w (family edge; paper: 2)"));
   specs.push_back(
-      make_spec("modes.flap", ParameterType::integer, two, 1.0, 10.0,
-                "cantilever functions for the axial displacement u (family flap; paper: 2)"));
-  specs.push_back(
-      make_spec("modes.edge", ParameterType::integer, two, 1.0, 10.0,
-                "cantilever functions for the in-plane displacement w (family edge; paper: 2)"));
-  specs.push_back(make_spec("modes.torsion", ParameterType::integer, two, 1.0, 10.0,
-                            "torsion functions sqrt(2) sin[(2j-1) pi eta / 2] (paper: 2)"));
-  specs.push_back(make_spec(
-      "quadrature_points", ParameterType::integer, std::int64_t{8}, 2.0, 128.0,
+      astromic::parameter_spec("modes.torsion", ParameterType::integer, "1", two, 1.0, 10.0,
+                               "torsion functions sqrt(2) sin[(2j-1) pi eta / 2] (paper: 2)"));
+  specs.push_back(astromic::parameter_spec(
+      "quadrature_points", ParameterType::integer, "1", std::int64_t{8}, 2.0, 128.0,
       "Gauss-Legendre points along the span, one aerodynamic strip each (paper: 8, the Table I "
       "stations); the structural integrals use max(this, 4 x the largest mode count) points"));
-  specs.push_back(make_spec("damping.flap", ParameterType::real, 0.0, 0.0, 0.5,
-                            "structural damping ratio of the flap DOFs: (1 + 2 i zeta) on K_ii"));
-  specs.push_back(make_spec("damping.edge", ParameterType::real, 0.0, 0.0, 0.5,
-                            "structural damping ratio of the edge DOFs"));
-  specs.push_back(make_spec("damping.torsion", ParameterType::real, 0.0, 0.0, 0.5,
-                            "structural damping ratio of the torsion DOFs (paper: 0.002 case)"));
+  specs.push_back(astromic::parameter_spec(
+      "damping.flap", ParameterType::real, "1", 0.0, 0.0, 0.5,
+      "structural damping ratio of the flap DOFs: (1 + 2 i zeta) on K_ii"));
+  specs.push_back(astromic::parameter_spec("damping.edge", ParameterType::real, "1", 0.0, 0.0, 0.5,
+                                           "structural damping ratio of the edge DOFs"));
+  specs.push_back(
+      astromic::parameter_spec("damping.torsion", ParameterType::real, "1", 0.0, 0.0, 0.5,
+                               "structural damping ratio of the torsion DOFs (paper: 0.002 case)"));
   for (astromic::ParameterSpec& spec : blade_definition_parameters("blade")) {
     specs.push_back(std::move(spec));
   }

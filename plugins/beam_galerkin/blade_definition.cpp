@@ -115,16 +115,11 @@ std::string join(const std::string& prefix, const std::string& name) {
   return prefix.empty() ? name : prefix + "." + name;
 }
 
-// Strings are moved in: assigning literals to std::string members trips a
-// GCC 12 -Wrestrict false positive at -O2.
+// A blade property: no default, no range (the callers set what applies).
 astromic::ParameterSpec make_spec(std::string name, astromic::ParameterType type, std::string unit,
                                   std::string description) {
-  astromic::ParameterSpec spec;
-  spec.name = std::move(name);
-  spec.type = type;
-  spec.unit = std::move(unit);
-  spec.description = std::move(description);
-  return spec;
+  return astromic::parameter_spec(std::move(name), type, std::move(unit), std::nullopt,
+                                  std::nullopt, std::nullopt, std::move(description));
 }
 
 }  // namespace

@@ -33,10 +33,10 @@ Plugin* create_alternate(const ParameterSet& parameters) {
 
 std::vector<ParameterSpec> alternate_parameters() {
   std::vector<ParameterSpec> specs = detail::target_parameters(true);
-  specs.push_back(detail::make_spec(
+  specs.push_back(parameter_spec(
       "odd_scale", ParameterType::real, "1", 1.0, 0.0, std::nullopt,
       "scale on the paper's odd blades 1, 3, 5, ... (counted from 1) = s = 0, 2, 4, ..."));
-  specs.push_back(detail::make_spec(
+  specs.push_back(parameter_spec(
       "even_scale", ParameterType::real, "1", 1.0, 0.0, std::nullopt,
       "scale on the paper's even blades 2, 4, 6, ... (counted from 1) = s = 1, 3, 5, ..."));
   return specs;

@@ -125,11 +125,11 @@ Plugin* create_explicit(const ParameterSet& parameters) {
 
 std::vector<ParameterSpec> explicit_parameters() {
   std::vector<ParameterSpec> specs = detail::target_parameters(true);
-  specs.push_back(detail::make_spec("scales", ParameterType::real_array, "1", std::nullopt, 0.0,
-                                    std::nullopt,
-                                    "one scale factor per blade, s = 0 .. N-1; give this or "
-                                    "csv_file"));
-  specs.push_back(detail::make_spec(
+  specs.push_back(parameter_spec("scales", ParameterType::real_array, "1", std::nullopt, 0.0,
+                                 std::nullopt,
+                                 "one scale factor per blade, s = 0 .. N-1; give this or "
+                                 "csv_file"));
+  specs.push_back(parameter_spec(
       "csv_file", ParameterType::string, "path", std::string(), std::nullopt, std::nullopt,
       "CSV file with one row per blade in blade order ('scale' or 'blade,scale', blade from 0; "
       "optional header, '#' comments), relative to the config file; give this or scales"));

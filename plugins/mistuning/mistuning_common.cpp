@@ -16,39 +16,26 @@ BladeModification Target::modification(double scale) const {
 
 namespace detail {
 
-ParameterSpec make_spec(std::string name, ParameterType type, std::string unit,
-                        std::optional<ParameterValue> default_value, std::optional<double> minimum,
-                        std::optional<double> maximum, std::string description) {
-  ParameterSpec s;
-  s.name = std::move(name);
-  s.type = type;
-  s.unit = std::move(unit);
-  s.default_value = std::move(default_value);
-  s.minimum = minimum;
-  s.maximum = maximum;
-  s.description = std::move(description);
-  return s;
-}
-
 std::vector<ParameterSpec> target_parameters(bool with_scale_target) {
   using T = ParameterType;
   const std::nullopt_t none = std::nullopt;
   std::vector<ParameterSpec> specs;
   if (with_scale_target) {
-    specs.push_back(make_spec("property", T::string, "", std::string(), none, none,
-                              "structural property to scale (e.g. \"GJ\"; see the structural "
-                              "model's property names); give this or family"));
+    specs.push_back(parameter_spec("property", T::string, "", std::string(), none, none,
+                                   "structural property to scale (e.g. \"GJ\"; see the structural "
+                                   "model's property names); give this or family"));
     ParameterSpec family =
-        make_spec("family", T::string, "", std::string(), none, none,
-                  "mode family whose frequencies are scaled; give this or property");
+        parameter_spec("family", T::string, "", std::string(), none, none,
+                       "mode family whose frequencies are scaled; give this or property");
     family.choices = {"", "flap", "edge", "torsion"};
     specs.push_back(family);
   }
-  specs.push_back(make_spec("damping_ratio", T::real, "1", none, 0.0, 1.0,
-                            "structural damping ratio set on every blade for damping_family "
-                            "(absent: the structural model's own value)"));
-  ParameterSpec damping_family = make_spec("damping_family", T::string, "", std::string("torsion"),
-                                           none, none, "mode family that damping_ratio applies to");
+  specs.push_back(parameter_spec("damping_ratio", T::real, "1", none, 0.0, 1.0,
+                                 "structural damping ratio set on every blade for damping_family "
+                                 "(absent: the structural model's own value)"));
+  ParameterSpec damping_family =
+      parameter_spec("damping_family", T::string, "", std::string("torsion"), none, none,
+                     "mode family that damping_ratio applies to");
   damping_family.choices = {"flap", "edge", "torsion"};
   specs.push_back(damping_family);
   return specs;

@@ -10,10 +10,6 @@
 
 namespace astromic::mistuning::detail {
 
-ParameterSpec make_spec(std::string name, ParameterType type, std::string unit,
-                        std::optional<ParameterValue> default_value, std::optional<double> minimum,
-                        std::optional<double> maximum, std::string description);
-
 /// `property` and `family` (scale target) when `with_scale_target`, then
 /// `damping_ratio` and `damping_family`.
 std::vector<ParameterSpec> target_parameters(bool with_scale_target);

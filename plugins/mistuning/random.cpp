@@ -96,15 +96,15 @@ Plugin* create_random(const ParameterSet& parameters) {
 
 std::vector<ParameterSpec> random_parameters() {
   std::vector<ParameterSpec> specs = detail::target_parameters(true);
-  specs.push_back(detail::make_spec("seed", ParameterType::integer, "1", std::int64_t{1}, 0.0,
-                                    std::nullopt, "generator seed (SplitMix64)"));
+  specs.push_back(parameter_spec("seed", ParameterType::integer, "1", std::int64_t{1}, 0.0,
+                                 std::nullopt, "generator seed (SplitMix64)"));
   ParameterSpec distribution =
-      detail::make_spec("distribution", ParameterType::string, "", std::string("normal"),
-                        std::nullopt, std::nullopt, "distribution of the scales (mean 1)");
+      parameter_spec("distribution", ParameterType::string, "", std::string("normal"), std::nullopt,
+                     std::nullopt, "distribution of the scales (mean 1)");
   distribution.choices = {"normal", "uniform"};
   specs.push_back(distribution);
-  specs.push_back(detail::make_spec("standard_deviation", ParameterType::real, "1", 0.01, 0.0,
-                                    std::nullopt, "standard deviation of the scales"));
+  specs.push_back(parameter_spec("standard_deviation", ParameterType::real, "1", 0.01, 0.0,
+                                 std::nullopt, "standard deviation of the scales"));
   return specs;
 }
 }  // namespace

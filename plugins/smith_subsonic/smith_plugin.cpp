@@ -37,16 +37,6 @@ Plugin* create(const ParameterSet& parameters) {
   return new SmithSubsonicModel(options);
 }
 
-// Built by initialisation rather than assignment: g++ 12 -O2 reports a false
-// -Wrestrict on std::string::operator=(const char*) (GCC bug 105329).
-ParameterSpec make_spec(std::string name, ParameterType type, std::string unit,
-                        ParameterValue default_value, double minimum, double maximum,
-                        std::string description) {
-  return ParameterSpec{
-      std::move(name),        type, std::move(unit), std::move(default_value), minimum, maximum, {},
-      std::move(description), false};
-}
-
 PluginDescriptor make_descriptor() {
   return PluginDescriptor{
       "smith_subsonic",
@@ -58,15 +48,15 @@ PluginDescriptor make_descriptor() {
       "0.075, "
       "and the upstream acoustic wavenumber k M / (1 - M) <= 20 per semichord (near M = 1 at "
       "high k: e.g. k <= 1.05 at M 0.95, k <= 2.22 at M 0.9)",
-      {make_spec("tolerance", ParameterType::real, "1", 1e-6, 1e-12, 1e-2,
-                 "target relative accuracy of the four coefficients"),
-       make_spec("resonance_margin", ParameterType::real, "rad", 1e-3, 0.0, 1.0,
-                 "interblade phase distance from an acoustic resonance below which the status "
-                 "is near_resonance"),
-       make_spec("max_points", ParameterType::integer, "1", std::int64_t{128}, 12, 128,
-                 "upper bound on the chordwise collocation points"),
-       make_spec("max_modes", ParameterType::integer, "1", std::int64_t{100000}, 100, 10000000,
-                 "upper bound on the acoustic modes summed per kernel point and family")}};
+      {parameter_spec("tolerance", ParameterType::real, "1", 1e-6, 1e-12, 1e-2,
+                      "target relative accuracy of the four coefficients"),
+       parameter_spec("resonance_margin", ParameterType::real, "rad", 1e-3, 0.0, 1.0,
+                      "interblade phase distance from an acoustic resonance below which the status "
+                      "is near_resonance"),
+       parameter_spec("max_points", ParameterType::integer, "1", std::int64_t{128}, 12, 128,
+                      "upper bound on the chordwise collocation points"),
+       parameter_spec("max_modes", ParameterType::integer, "1", std::int64_t{100000}, 100, 10000000,
+                      "upper bound on the acoustic modes summed per kernel point and family")}};
 }
 
 }  // namespace

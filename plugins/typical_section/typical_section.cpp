@@ -234,55 +234,44 @@ TypicalSection* create_direct(const ParameterSet& p) {
       geometry);
 }
 
-ParameterSpec spec(std::string name, ParameterType type, std::string unit,
-                   std::optional<ParameterValue> default_value, std::optional<double> minimum,
-                   std::optional<double> maximum, std::string description) {
-  ParameterSpec s;
-  s.name = std::move(name);
-  s.type = type;
-  s.unit = std::move(unit);
-  s.default_value = std::move(default_value);
-  s.minimum = minimum;
-  s.maximum = maximum;
-  s.description = std::move(description);
-  return s;
-}
-
 std::vector<ParameterSpec> direct_parameters() {
   using T = ParameterType;
   const std::nullopt_t none = std::nullopt;
-  ParameterSpec mode = spec("mode", T::string, "", std::string("direct"), none, none,
-                            "\"direct\": section given by the nondimensional parameters below; "
-                            "\"derived_from_blade\": from a beam blade at span station "
-                            "span_fraction");
+  ParameterSpec mode =
+      parameter_spec("mode", T::string, "", std::string("direct"), none, none,
+                     "\"direct\": section given by the nondimensional parameters below; "
+                     "\"derived_from_blade\": from a beam blade at span station "
+                     "span_fraction");
   mode.choices = {"direct", "derived_from_blade"};
   return {
       mode,
-      spec("mass_ratio", T::real, "1", none, 0.0, none,
-           "mu = m / (pi rho b^2), rho from the operating point (direct mode)"),
-      spec("radius_of_gyration", T::real, "1", none, 0.0, none,
-           "r_alpha about the elastic axis, semichords (direct mode)"),
-      spec("static_unbalance", T::real, "1", 0.0, none, none,
-           "x_alpha: centre of mass aft of the elastic axis, semichords (direct mode)"),
-      spec("elastic_axis", T::real, "1", 0.0, -1.0, 1.0,
-           "a: elastic (pitch) axis aft of mid-chord, semichords (direct mode)"),
-      spec("frequency_ratio", T::real, "1", none, 0.0, none,
-           "omega_h / omega_alpha, uncoupled (direct mode)"),
-      spec("torsion_frequency_rad_s", T::real, "rad/s", none, 0.0, none,
-           "omega_alpha, uncoupled pitch frequency about the elastic axis (direct mode)"),
-      spec("semichord_m", T::real, "m", none, 0.0, none, "b (direct mode)"),
-      spec("damping.plunge", T::real, "1", 0.0, 0.0, none, "zeta_h: K_hh carries (1 + 2 i zeta_h)"),
-      spec("damping.pitch", T::real, "1", 0.0, 0.0, none,
-           "zeta_alpha: K_aa carries (1 + 2 i zeta_alpha)"),
-      spec("gap_chord", T::real, "1", 1.0, 0.0, none, "s / c of the cascade (direct mode)"),
-      spec("stagger_deg", T::real, "deg", 0.0, -90.0, 90.0,
-           "chord angle from the axial direction (direct mode)"),
-      spec("blade_count", T::integer, "1", std::int64_t{1}, 1.0, none, "N (direct mode)"),
-      spec("mach", T::real, "1", 0.0, 0.0, none, "chordwise Mach number (direct mode)"),
-      spec("reduced_velocity", T::real, "1", none, 0.0, none,
-           "U / (b omega_alpha); give this or velocity_m_s (direct mode)"),
-      spec("velocity_m_s", T::real, "m/s", none, 0.0, none,
-           "chordwise speed U; give this or reduced_velocity (direct mode)"),
+      parameter_spec("mass_ratio", T::real, "1", none, 0.0, none,
+                     "mu = m / (pi rho b^2), rho from the operating point (direct mode)"),
+      parameter_spec("radius_of_gyration", T::real, "1", none, 0.0, none,
+                     "r_alpha about the elastic axis, semichords (direct mode)"),
+      parameter_spec("static_unbalance", T::real, "1", 0.0, none, none,
+                     "x_alpha: centre of mass aft of the elastic axis, semichords (direct mode)"),
+      parameter_spec("elastic_axis", T::real, "1", 0.0, -1.0, 1.0,
+                     "a: elastic (pitch) axis aft of mid-chord, semichords (direct mode)"),
+      parameter_spec("frequency_ratio", T::real, "1", none, 0.0, none,
+                     "omega_h / omega_alpha, uncoupled (direct mode)"),
+      parameter_spec("torsion_frequency_rad_s", T::real, "rad/s", none, 0.0, none,
+                     "omega_alpha, uncoupled pitch frequency about the elastic axis (direct mode)"),
+      parameter_spec("semichord_m", T::real, "m", none, 0.0, none, "b (direct mode)"),
+      parameter_spec("damping.plunge", T::real, "1", 0.0, 0.0, none,
+                     "zeta_h: K_hh carries (1 + 2 i zeta_h)"),
+      parameter_spec("damping.pitch", T::real, "1", 0.0, 0.0, none,
+                     "zeta_alpha: K_aa carries (1 + 2 i zeta_alpha)"),
+      parameter_spec("gap_chord", T::real, "1", 1.0, 0.0, none,
+                     "s / c of the cascade (direct mode)"),
+      parameter_spec("stagger_deg", T::real, "deg", 0.0, -90.0, 90.0,
+                     "chord angle from the axial direction (direct mode)"),
+      parameter_spec("blade_count", T::integer, "1", std::int64_t{1}, 1.0, none, "N (direct mode)"),
+      parameter_spec("mach", T::real, "1", 0.0, 0.0, none, "chordwise Mach number (direct mode)"),
+      parameter_spec("reduced_velocity", T::real, "1", none, 0.0, none,
+                     "U / (b omega_alpha); give this or velocity_m_s (direct mode)"),
+      parameter_spec("velocity_m_s", T::real, "m/s", none, 0.0, none,
+                     "chordwise speed U; give this or reduced_velocity (direct mode)"),
   };
 }
 

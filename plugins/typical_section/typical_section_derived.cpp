@@ -31,20 +31,6 @@ double first_frequency_of(const beam::NaturalModes& modes, ModeFamily family,
   throw DomainError(msg.str());
 }
 
-ParameterSpec derived_spec(std::string name, ParameterType type, std::string unit,
-                           ParameterValue default_value, double minimum, double maximum,
-                           std::string description) {
-  ParameterSpec s;
-  s.name = std::move(name);
-  s.type = type;
-  s.unit = std::move(unit);
-  s.default_value = std::move(default_value);
-  s.minimum = minimum;
-  s.maximum = maximum;
-  s.description = std::move(description);
-  return s;
-}
-
 }  // namespace
 
 TypicalSection* create_derived(const ParameterSet& p) {
@@ -122,12 +108,12 @@ TypicalSection* create_derived(const ParameterSet& p) {
 
 std::vector<ParameterSpec> derived_parameters() {
   std::vector<ParameterSpec> specs;
-  specs.push_back(derived_spec("span_fraction", ParameterType::real, "1", 0.7, 0.0, 1.0,
-                               "eta = (r - R_hub) / L of the section (derived_from_blade)"));
-  specs.push_back(derived_spec("beam_modes", ParameterType::integer, "1", std::int64_t{2}, 1.0,
-                               10.0,
-                               "Galerkin functions per family of the beam that gives the "
-                               "frequencies (derived_from_blade; paper: 2)"));
+  specs.push_back(parameter_spec("span_fraction", ParameterType::real, "1", 0.7, 0.0, 1.0,
+                                 "eta = (r - R_hub) / L of the section (derived_from_blade)"));
+  specs.push_back(parameter_spec("beam_modes", ParameterType::integer, "1", std::int64_t{2}, 1.0,
+                                 10.0,
+                                 "Galerkin functions per family of the beam that gives the "
+                                 "frequencies (derived_from_blade; paper: 2)"));
   // The blade keys are needed only in this mode, so none is required at
   // validation time; parse_blade_definition names a missing one.
   for (ParameterSpec& spec : beam::blade_definition_parameters("blade")) {

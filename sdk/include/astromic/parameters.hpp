@@ -42,6 +42,19 @@ struct ParameterSpec {
   bool required = false;
 };
 
+/// The spec of a parameter with no list of choices that need not be given
+/// (the common case of a parameter table). The strings are moved in:
+/// assigning literals to the std::string members trips a GCC 12 -Wrestrict
+/// false positive at -O2 (GCC bug 105329).
+inline ParameterSpec parameter_spec(std::string name, ParameterType type, std::string unit,
+                                    std::optional<ParameterValue> default_value,
+                                    std::optional<double> minimum, std::optional<double> maximum,
+                                    std::string description) {
+  return ParameterSpec{
+      std::move(name),        type, std::move(unit), std::move(default_value), minimum, maximum, {},
+      std::move(description), false};
+}
+
 /// Validated values handed to a plugin's factory: every declared parameter
 /// with a default is present. Getters throw ParameterError naming the key.
 class ASTROMIC_SDK_API ParameterSet {

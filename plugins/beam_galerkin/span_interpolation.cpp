@@ -7,6 +7,25 @@
 
 namespace astromic::beam {
 
+namespace {
+
+// P_n(x) by the three-term recurrence and its derivative P_n'(x).
+struct LegendreValue {
+  double p, dp;
+};
+LegendreValue legendre(int n, double x) {
+  double p0 = 1.0;
+  double p1 = x;
+  for (int k = 2; k <= n; ++k) {
+    const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
+    p0 = p1;
+    p1 = p2;
+  }
+  return {p1, n * (x * p1 - p0) / (x * x - 1.0)};
+}
+
+}  // namespace
+
 QuadratureRule gauss_legendre_unit(int point_count) {
   if (point_count < 1) throw std::invalid_argument("Gauss-Legendre rule needs at least one point");
   const int n = point_count;
@@ -16,29 +35,14 @@ QuadratureRule gauss_legendre_unit(int point_count) {
   for (int i = 0; i < (n + 1) / 2; ++i) {
     // Tricomi's estimate of the i-th largest root; Newton converges in a few steps.
     double x = std::cos(std::numbers::pi * (i + 0.75) / (n + 0.5));
-    double dp = 1.0;
     for (int iteration = 0; iteration < 100; ++iteration) {
-      double p0 = 1.0;
-      double p1 = x;
-      for (int k = 2; k <= n; ++k) {
-        const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = n * (x * p1 - p0) / (x * x - 1.0);
-      const double step = p1 / dp;
+      const LegendreValue v = legendre(n, x);
+      const double step = v.p / v.dp;
       x -= step;
       if (std::abs(step) < 1e-16) break;
     }
-    // Recompute the derivative at the converged root for the weight.
-    double p0 = 1.0;
-    double p1 = x;
-    for (int k = 2; k <= n; ++k) {
-      const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
-      p0 = p1;
-      p1 = p2;
-    }
-    dp = n * (x * p1 - p0) / (x * x - 1.0);
+    // The derivative at the converged root for the weight.
+    const double dp = legendre(n, x).dp;
     const double weight = 2.0 / ((1.0 - x * x) * dp * dp);
     // Root x on [-1, 1] maps to (1 + x) / 2; weights halve.
     rule.nodes[n - 1 - i] = 0.5 * (1.0 + x);

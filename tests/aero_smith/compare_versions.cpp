@@ -19,37 +19,20 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <ctime>
 #include <exception>
 #include <string>
 #include <vector>
 
+#include "common/seeded_stream.hpp"
 #include "smith_cascade.hpp"
-
-namespace {
-
-// splitmix64: the same stream on every platform and standard library.
-struct Stream {
-  std::uint64_t state;
-  double uniform(double lo, double hi) {
-    std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    z ^= z >> 31;
-    return lo + (hi - lo) * static_cast<double>(z >> 11) * 0x1.0p-53;
-  }
-};
-
-double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
-
-}  // namespace
 
 int main(int argc, char** argv) {
   const int count = argc > 1 ? std::stoi(argv[1]) : 400;
   const std::uint64_t seed = argc > 2 ? std::stoull(argv[2]) : 7;
   using astromic::smith::SmithCascade;
   const SmithCascade model;
-  Stream rng{seed};
+  astromic::testing::SeededStream rng{seed};
+  using astromic::testing::cpu_seconds;
   double seconds = 0.0;
   astromic::AeroCase c;
   std::vector<astromic::AeroCase> strips;

@@ -29,7 +29,7 @@ build() {  # tree output
     includes+=(-I"$tree/plugins/numerics/include")
   fi
   g++ -std=c++20 -O3 -DNDEBUG -fcx-limited-range -ffp-contract=off \
-    -I"$tree/plugins/smith_subsonic" "${includes[@]}" -I"$tree/sdk/include" \
+    -I"$tree/plugins/smith_subsonic" "${includes[@]}" -I"$new_tree/tests" -I"$tree/sdk/include" \
     -isystem /usr/include/eigen3 "$new_tree/tests/aero_smith/compare_versions.cpp" \
     "${sources[@]}" "$tree/sdk/src/errors.cpp" -o "$out"
 }

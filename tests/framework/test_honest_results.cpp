@@ -15,12 +15,7 @@
 #include "test_support.hpp"
 
 namespace fs = std::filesystem;
-using astromic::testing::fresh_dir;
-using astromic::testing::read_text;
-using astromic::testing::replace_first;
-using astromic::testing::run_cli;
-using astromic::testing::section_config;
-using astromic::testing::write_text;
+using namespace astromic::testing;  // the CLI helpers of test_support.hpp
 
 namespace {
 

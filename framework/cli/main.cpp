@@ -9,6 +9,7 @@
 #endif
 
 #include "cli/commands.hpp"
+#include "eigen/blas_threads.hpp"
 #include "model/distributed.hpp"
 
 int main(int argc, char** argv) {
@@ -20,9 +21,10 @@ int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
   mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
 #endif
-  // OpenBLAS (the eigensolver's zggev, in the solver plugins) starts a
-  // worker per core when it is loaded, which happens after this point; the
-  // framework runs its own threads, so BLAS must not add any.
+  // The framework runs its own threads, so BLAS must not add any: OpenBLAS
+  // started a worker per core when the program was loaded, and the
+  // variable below is for the child processes (plugin probes, mpirun).
+  astromic::eigen::keep_blas_single_threaded();
   setenv("OPENBLAS_NUM_THREADS", "1", 1);
   // MPI (when started by mpirun/srun) for the whole run; ranks other than
   // 0 compute their share of the work units and print nothing.

@@ -22,7 +22,7 @@ if(NOT TARGET astromic_lapacke)
   target_link_libraries(astromic_lapacke INTERFACE ${ASTROMIC_OPENBLAS_LIBRARY})
 endif()
 
-add_library(astromic_eigen STATIC complex_eigen.cpp mode_tracking.cpp)
+add_library(astromic_eigen STATIC complex_eigen.cpp mode_tracking.cpp blas_threads.cpp)
 add_library(astromic::eigen ALIAS astromic_eigen)
 # Hidden: plugin modules that link it must export only their entry symbols.
 set_target_properties(astromic_eigen PROPERTIES

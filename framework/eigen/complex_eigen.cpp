@@ -7,6 +7,8 @@
 #include <limits>
 #include <string>
 
+#include "blas_threads.hpp"
+
 // LAPACKE's default complex type in C++ is C99 `double _Complex`, which
 // -Wpedantic rejects; std::complex has the same layout (C++
 // [complex.numbers]/4), so Eigen's storage can be handed straight to zggev.
@@ -39,14 +41,12 @@ void normalize_columns(Eigen::MatrixXcd& vectors) {
   }
 }
 
-// OpenBLAS, linked with this library. Declared here: its cblas.h is not needed.
-extern "C" void openblas_set_num_threads(int num_threads);
-
 // Solves run on the framework's threads; OpenBLAS threads on top of those only
 // oversubscribe the cores (measured: 168-DOF zggev 1.5 s wall for 0.1 s CPU).
+// Once per copy of this library (the CLI and each solver plugin hold one).
 void single_threaded_blas() {
   static const bool done = [] {
-    openblas_set_num_threads(1);
+    keep_blas_single_threaded();
     return true;
   }();
   (void)done;

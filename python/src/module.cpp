@@ -16,6 +16,7 @@
 #include "analyses/run_study.hpp"
 #include "build_info.hpp"
 #include "config/config_document.hpp"
+#include "eigen/blas_threads.hpp"
 #include "loader/create_aero_model.hpp"
 #include "loader/plugin_registry.hpp"
 #include "model/parallel.hpp"
@@ -313,6 +314,8 @@ PYBIND11_MODULE(_astromic, m) {
   m.attr("__version__") = ASTROMIC_VERSION;
   m.attr("git_commit") = ASTROMIC_GIT_COMMIT;
   m.attr("sdk_abi_version") = ASTROMIC_SDK_ABI_VERSION;
+  // The core runs its own threads; an OpenBLAS pool would oversubscribe.
+  astromic::eigen::keep_blas_single_threaded();
 
   m.def(
       "_set_error_types",

@@ -71,3 +71,8 @@ add_test(NAME mpi_two_ranks_byte_identical
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_byte_identical.sh $<TARGET_FILE:astromic>
           ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_two_ranks ${ASTROMIC_WITH_MPI})
 set_tests_properties(mpi_two_ranks_byte_identical PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+# No BLAS thread pool beside the framework's own threads (issue: BLAS threads).
+add_test(NAME blas_adds_no_threads
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blas_threads_test.sh $<TARGET_FILE:astromic>
+          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/blas_threads)
+set_tests_properties(blas_adds_no_threads PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

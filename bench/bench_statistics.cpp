@@ -1,7 +1,9 @@
 // Mistuning statistics on the paper's fan at the design point (446.8 rad/s,
 // axial Mach 0.55, random GJ, sigma = 3 %): samples per second of the fast
-// sample solve (aero table + ranked RQI iteration), on one thread, and the
-// one-off cost of the aero table.
+// sample solve (aero table, reduced pencil of the torsion modes, candidates
+// finished on the full pencil), on one thread, tuned + random (argument 0)
+// and alternate GJ +-10 % + random (argument 1), and the one-off cost of
+// the aero table.
 #include <benchmark/benchmark.h>
 
 #include "analyses/analysis.hpp"
@@ -55,7 +57,7 @@ void BM_StatisticsSample(benchmark::State& state) {
     std::vector<BladeMatrices> blades;
     for (int b = 0; b < n; ++b) {
       BladeModification m;
-      m.property_scale["GJ"] = f[b];
+      m.property_scale["GJ"] = f[b] * (state.range(0) == 0 ? 1.0 : (b % 2 == 0 ? 1.1 : 0.9));
       blades.push_back(study.structure->assemble(op, m));
     }
     benchmark::DoNotOptimize(st::least_stable_mode(study, op, kOmega0, blades,
@@ -64,7 +66,7 @@ void BM_StatisticsSample(benchmark::State& state) {
   state.counters["samples_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_StatisticsSample)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StatisticsSample)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 }  // namespace
 

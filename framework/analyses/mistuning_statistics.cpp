@@ -331,6 +331,7 @@ struct SampleRecord {
   std::string family;
   std::int64_t modes_iterated = 0, exact_aero = 0;
   std::string failure;  ///< why the sample did not converge
+  double prediction_error = 0.0;
 };
 
 std::string encode(const SampleRecord& r) {
@@ -342,6 +343,7 @@ std::string encode(const SampleRecord& r) {
       .real(r.ibpa_deg)
       .real(r.participation);
   w.text(r.family).integer(r.modes_iterated).integer(r.exact_aero).text(r.failure);
+  w.real(r.prediction_error);
   return w.take();
 }
 
@@ -360,6 +362,7 @@ SampleRecord decode(const std::string& bytes) {
   r.modes_iterated = in.integer();
   r.exact_aero = in.integer();
   r.failure = in.text();
+  r.prediction_error = in.real();
   return r;
 }
 
@@ -610,6 +613,7 @@ void run_statistics(AnalysisRun& run) {
     r.family = mode.found ? to_string(mode.summary.family) : "";
     r.modes_iterated = mode.modes_iterated;
     r.exact_aero = mode.exact_aero_evaluations;
+    r.prediction_error = mode.largest_prediction_error;
     run.progress.step("mistuning_statistics: samples", ++samples_done, share);
     return encode(r);
   };
@@ -653,11 +657,13 @@ void run_statistics(AnalysisRun& run) {
     for (int b = 1; b <= blades; ++b)
       samples.columns.push_back(fam + "_frequency_factor_" + std::to_string(b));
   std::int64_t iterated = 0, exact_aero = 0;
+  double prediction_error = 0.0;
   for (std::size_t u = 0; u < records.size(); ++u) {
     const Unit unit = unit_of(u, s);
     const auto& r = records[u];
     iterated += r.modes_iterated;
     exact_aero += r.exact_aero;
+    prediction_error = std::max(prediction_error, r.prediction_error);
     const OperatingPoint& op = s.points[unit.point];
     // An unconverged sample is never a number (its row says converged = false).
     const bool ok = r.found && r.converged;
@@ -798,6 +804,7 @@ void run_statistics(AnalysisRun& run) {
   j.set("units", static_cast<std::int64_t>(count));
   j.set("modes_iterated", iterated);
   j.set("aero_evaluations_outside_table", exact_aero);
+  j.set("largest_prediction_error", prediction_error);
   j.set("statistics", std::move(stats));
   // results.json "converged" / "unconverged" (one line per unconverged
   // sample, also on stderr).

@@ -398,6 +398,15 @@ bool AeroTable::smooth_between(double a, double b) const {
   return true;
 }
 
+bool AeroTable::resonance_free(double a, double b) const {
+  if (a > b) std::swap(a, b);
+  if (!smooth_between(a, b)) return false;
+  for (const CaseSeries& c : series_)
+    for (double w : c.resonances_rad_s)
+      if (w >= a && w <= b) return false;
+  return true;
+}
+
 void AeroTable::exact_case(int strip, int phase, double omega, Complex value[4]) const {
   const StripStation& s = strips_[static_cast<std::size_t>(strip)];
   AeroCase c;

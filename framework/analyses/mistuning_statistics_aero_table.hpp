@@ -64,6 +64,9 @@ class AeroTable {
   /// No case has a gap or unresolved piece overlapping [a, b] (and [a, b]
   /// is in the range).
   bool smooth_between(double a_rad_s, double b_rad_s) const;
+  /// smooth_between, and no case has an acoustic resonance in [a, b]: the
+  /// coefficients are analytic there.
+  bool resonance_free(double a_rad_s, double b_rad_s) const;
   /// A_r(omega), r = 0..N-1 (and their derivatives d/d omega, if asked);
   /// omega must satisfy contains(). Cases not tabulated at omega are
   /// evaluated exactly (their count added to *exact_cases).

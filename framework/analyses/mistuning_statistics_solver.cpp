@@ -249,6 +249,13 @@ SampleMode least_stable_mode(const model::Study& study, const OperatingPoint& op
     Eigen::VectorXcd c;     ///< reduced right vector
     Eigen::VectorXcd u, v;  ///< full left and right vectors (u^H B v = 1)
     std::vector<Eigen::MatrixXcd> aero_center;
+    /// Where the aerodynamics are smooth about the center, the change
+    /// u^H (A(omega) - A(center)) v is interpolated by the parabola through
+    /// center - h, center, center + h (the modes of a cluster share these
+    /// three table evaluations), used within 2 h of the center.
+    bool parabola = false;
+    double h = 0.0;
+    std::complex<double> f_minus, f_plus;
   };
   std::vector<Eigen::MatrixXcd> scratch;
   // The aerodynamics of the predictions: the table's, or without it (or
@@ -263,6 +270,11 @@ SampleMode least_stable_mode(const model::Study& study, const OperatingPoint& op
       aero[r] = problem.aero[r] + slope0[r] * (omega - omega0);
   };
   auto aero_change = [&](const Track& t, double omega) {
+    if (t.parabola && std::abs(omega - t.center) <= 2.0 * t.h) {
+      const double x = (omega - t.center) / t.h;
+      return t.gamma *
+             (1.0 - (0.5 * x * (t.f_plus - t.f_minus) + 0.5 * x * x * (t.f_plus + t.f_minus)));
+    }
     predicted_aero(omega, scratch);
     std::complex<double> sum = 0.0;
     for (int r = 0; r < n; ++r) {
@@ -300,10 +312,9 @@ SampleMode least_stable_mode(const model::Study& study, const OperatingPoint& op
 
   const Eigen::MatrixXcd a0_reduced = project(problem.aero);
   const ReducedPairs at0 = reduced_pairs(m_reduced + a0_reduced);
-  // Each mode of interest: predicted from omega0 to where its frequency
-  // settles, then the reduced pencil is solved again there (one solve per
-  // cluster of modes within kCluster of each other) and the mode, picked
-  // by MAC, continued from that center.
+  // The reduced pencil is solved again at the center of each cluster of
+  // modes within 2 kCluster of each other in frequency, and each mode,
+  // picked there by MAC, is continued from that center to its fixed point.
   constexpr double kCluster = 0.004;
   auto make_track = [&](double center, const ReducedPairs& rp, Eigen::Index i,
                         const std::vector<Eigen::MatrixXcd>& aero_center) {
@@ -316,14 +327,12 @@ SampleMode least_stable_mode(const model::Study& study, const OperatingPoint& op
     t.aero_center = aero_center;
     return t;
   };
+  // Where each mode settles is near its frequency at omega0 (the
+  // aerodynamics move a mode's frequency little): the clusters are formed
+  // on those frequencies.
   std::vector<double> first_omega(static_cast<std::size_t>(m));
-  for (Eigen::Index i = 0; i < m; ++i) {
-    const Track t = make_track(omega0, at0, i, problem.aero);
-    std::complex<double> g;
-    const double w = fixed_point(
-        frequency_of(t.gamma, omega0), [&](double omega) { return aero_change(t, omega); }, g);
-    first_omega[static_cast<std::size_t>(i)] = std::isfinite(w) ? w : frequency_of(t.gamma, omega0);
-  }
+  for (Eigen::Index i = 0; i < m; ++i)
+    first_omega[static_cast<std::size_t>(i)] = frequency_of(at0.gamma(i), omega0);
   std::vector<Eigen::Index> order(static_cast<std::size_t>(m));
   for (Eigen::Index i = 0; i < m; ++i) order[static_cast<std::size_t>(i)] = i;
   std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
@@ -343,10 +352,31 @@ SampleMode least_stable_mode(const model::Study& study, const OperatingPoint& op
     while (end < order.size() &&
            first_omega[static_cast<std::size_t>(order[end])] <= lo * (1.0 + 2.0 * kCluster))
       ++end;
-    const double center = 0.5 * (lo + first_omega[static_cast<std::size_t>(order[end - 1])]);
+    const double hi = first_omega[static_cast<std::size_t>(order[end - 1])];
+    const double center = 0.5 * (lo + hi);
     std::vector<Eigen::MatrixXcd> aero_center;
     predicted_aero(center, aero_center);
     const ReducedPairs rp = reduced_pairs(m_reduced + project(aero_center));
+    const double h = std::max(0.75 * (hi - lo), 0.003 * center);
+    // No resonance within 4 h of the center: near one the coefficients
+    // have a square-root branch point, which a parabola does not follow.
+    const bool parabola = use_table && table->resonance_free(center - 4.0 * h, center + 4.0 * h);
+    std::vector<Eigen::MatrixXcd> aero_minus, aero_plus;
+    if (parabola) {
+      predicted_aero(center - h, aero_minus);
+      predicted_aero(center + h, aero_plus);
+      for (int r = 0; r < n; ++r) {
+        aero_minus[static_cast<std::size_t>(r)] -= aero_center[static_cast<std::size_t>(r)];
+        aero_plus[static_cast<std::size_t>(r)] -= aero_center[static_cast<std::size_t>(r)];
+      }
+    }
+    auto modal = [&](const Track& t, const std::vector<Eigen::MatrixXcd>& a) {
+      std::complex<double> sum = 0.0;
+      for (int r = 0; r < n; ++r)
+        sum += t.u.segment(r * dof, dof)
+                   .dot(a[static_cast<std::size_t>(r)] * t.v.segment(r * dof, dof));
+      return sum;
+    };
     std::vector<char> taken(static_cast<std::size_t>(m), 0);
     for (std::size_t k = begin; k < end; ++k) {
       // The mode at the center most like this omega0 mode (as the exact
@@ -364,6 +394,12 @@ SampleMode least_stable_mode(const model::Study& study, const OperatingPoint& op
       if (taken[static_cast<std::size_t>(best)]) continue;  // same mode, already a candidate
       taken[static_cast<std::size_t>(best)] = 1;
       Candidate cand{make_track(center, rp, best, aero_center), 0.0, {}, 0.0, false};
+      if (parabola) {
+        cand.track.parabola = true;
+        cand.track.h = h;
+        cand.track.f_minus = modal(cand.track, aero_minus);
+        cand.track.f_plus = modal(cand.track, aero_plus);
+      }
       std::complex<double> g;
       double w = fixed_point(
           center, [&](double omega) { return aero_change(cand.track, omega); }, g);
@@ -377,12 +413,55 @@ SampleMode least_stable_mode(const model::Study& study, const OperatingPoint& op
       cand.mu = -root_of_gamma(g).imag();
       // A path through a piece the table could not resolve can change
       // mu_bar more than the continuation says: always finished.
-      cand.rough = cand.rough || (use_table && !table->smooth_between(std::min(omega0, w) * 0.995,
-                                                                      std::max(omega0, w) * 1.005));
+      cand.rough = cand.rough || (use_table && !table->smooth_between(std::min(center, w) * 0.995,
+                                                                      std::max(center, w) * 1.005));
       candidates.push_back(std::move(cand));
     }
     begin = end;
   }
+  // Near an acoustic resonance the aerodynamics change fast enough that the
+  // first-order continuation from a cluster's center is off by up to a few
+  // 1e-4 in mu_bar. Every candidate that could be the least stable (within
+  // kRefineMargin of the least stable prediction) is therefore re-centered:
+  // the reduced pencil solved again at its predicted frequency, the mode
+  // picked by MAC, and continued from there, until the fixed point is
+  // within kRecentered of the center (a reduced-pencil frequency iteration).
+  constexpr double kRefineMargin = 1e-3, kRecentered = 2e-4;
+  auto refine = [&](Candidate& cand) {
+    for (int pass = 0; pass < 6; ++pass) {
+      if (std::abs(cand.omega - cand.track.center) <= kRecentered * cand.track.center) return;
+      const double center = cand.omega;
+      std::vector<Eigen::MatrixXcd> aero_center;
+      predicted_aero(center, aero_center);
+      const ReducedPairs rp = reduced_pairs(m_reduced + project(aero_center));
+      Eigen::Index best = 0;
+      double best_mac = -1.0;
+      for (Eigen::Index i = 0; i < m; ++i) {
+        const double value = mac(cand.track.c, rp.right.col(i));
+        if (value > best_mac) {
+          best_mac = value;
+          best = i;
+        }
+      }
+      cand.track = make_track(center, rp, best, aero_center);
+      std::complex<double> g;
+      const double w = fixed_point(
+          center, [&](double omega) { return aero_change(cand.track, omega); }, g);
+      if (!std::isfinite(w)) {
+        cand.omega = center;
+        cand.gamma = cand.track.gamma;
+        cand.rough = true;
+      } else {
+        cand.omega = w;
+        cand.gamma = g;
+      }
+      cand.mu = -root_of_gamma(cand.gamma).imag();
+    }
+  };
+  double top = -1e300;
+  for (const auto& c : candidates) top = std::max(top, c.mu);
+  for (auto& c : candidates)
+    if (c.mu >= top - kRefineMargin) refine(c);
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const Candidate& a, const Candidate& b) { return a.mu > b.mu; });
 
@@ -444,10 +523,10 @@ SampleMode least_stable_mode(const model::Study& study, const OperatingPoint& op
     return false;
   };
 
-  // Least stable first; after the first two, a mode is finished only while
+  // Least stable first; after the first, a mode is finished only while
   // its prediction plus twice the largest correction seen (plus a floor)
   // reaches the least stable finished mu_bar.
-  constexpr std::size_t kFirst = 2;
+  constexpr std::size_t kFirst = 1;
   double best_mu = -1e300, worst_error = 0.0;
   bool have_best = false;
   for (std::size_t i = 0; i < candidates.size(); ++i) {
@@ -468,6 +547,8 @@ SampleMode least_stable_mode(const model::Study& study, const OperatingPoint& op
     }
     const double mu = -root_of_gamma(pair.gamma).imag();
     if (!candidates[i].rough) worst_error = std::max(worst_error, std::abs(mu - candidates[i].mu));
+    out.largest_prediction_error =
+        std::max(out.largest_prediction_error, std::abs(mu - candidates[i].mu));
     if (!have_best || mu > best_mu) {
       best_mu = mu;
       have_best = true;

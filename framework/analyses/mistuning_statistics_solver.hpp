@@ -27,7 +27,9 @@ struct SampleMode {
   double omega_aero_rad_s = 0.0;
   int modes_iterated = 0;          ///< exact iterations done (cost)
   int exact_aero_evaluations = 0;  ///< (strip, phase) aero cases evaluated exactly
-  std::string failure;             ///< why not converged
+  /// Largest |mu_bar finished - mu_bar predicted| of the modes finished.
+  double largest_prediction_error = 0.0;
+  std::string failure;  ///< why not converged
 };
 
 struct SampleSolveSettings {

@@ -31,8 +31,11 @@ namespace astromic::analyses {
 namespace {
 
 using design::alternate_pattern;
+using design::ConstraintContext;
 using design::Evaluation;
 using design::Evaluator;
+using design::kMuScale;
+using design::margin_constraints;
 using design::percent_label;
 using design::size_of;
 
@@ -62,53 +65,14 @@ struct DesignResult {
 
 #ifdef ASTROMIC_HAVE_NLOPT
 
-// mu_bar is O(1e-3): the optimiser sees mu / kMuScale.
-constexpr double kMuScale = 1e-3;
-
-struct NloptContext {
-  Evaluator* evaluator = nullptr;
-  std::vector<double> last_x;
-  Evaluation last;
-  double margin = 0.0;  ///< problem B: mu <= -margin
-  int blades = 0;
-  bool have = false;
-  const Evaluation& at(const std::vector<double>& delta) {
-    if (!have || delta != last_x) {
-      last = evaluator->evaluate(delta, true);
-      last_x = delta;
-      have = true;
-    }
-    return last;
-  }
-};
-
-// Problem A: x = (delta, t); maximise t subject to mu_i / scale + t <= 0.
-void margin_constraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
-                        void* data) {
-  auto& c = *static_cast<NloptContext*>(data);
-  const std::vector<double> delta(x, x + c.blades);
-  const Evaluation& e = c.at(delta);
-  for (unsigned i = 0; i < m; ++i) {
-    result[i] = e.mu[i] / kMuScale + x[n - 1];
-    if (grad) {
-      for (int b = 0; b < c.blades; ++b) grad[i * n + b] = e.gradient[i][b] / kMuScale;
-      grad[i * n + n - 1] = 1.0;
-    }
-  }
-}
-
 // Problem B: x = delta (rms) or (delta, s) (max); mu_i / scale + margin / scale <= 0.
 void stability_constraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
                            void* data) {
-  auto& c = *static_cast<NloptContext*>(data);
-  const std::vector<double> delta(x, x + c.blades);
-  const Evaluation& e = c.at(delta);
+  auto& c = *static_cast<ConstraintContext*>(data);
+  const Evaluation& e = c.at(x);
   for (unsigned i = 0; i < m; ++i) {
     result[i] = (e.mu[i] + c.margin) / kMuScale;
-    if (grad) {
-      for (unsigned j = 0; j < n; ++j) grad[i * n + j] = 0.0;
-      for (int b = 0; b < c.blades; ++b) grad[i * n + b] = e.gradient[i][b] / kMuScale;
-    }
+    if (grad) c.gradient_row(e, i, n, grad);
   }
 }
 
@@ -141,9 +105,9 @@ DesignResult optimise(Evaluator& evaluator, const DesignProblem& p, const std::v
                       const std::string& start_name) {
   const int blades = evaluator.blades();
   const nlopt::algorithm algorithm = p.algorithm == "LD_MMA" ? nlopt::LD_MMA : nlopt::LD_SLSQP;
-  NloptContext context;
+  ConstraintContext context;
   context.evaluator = &evaluator;
-  context.blades = blades;
+  context.variables = blades;
   context.margin = p.margin;
   const int before = evaluator.evaluations();
   const bool with_extra = p.kind == "max_margin" || !p.rms;

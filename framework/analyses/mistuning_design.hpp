@@ -88,6 +88,37 @@ class Evaluator {
   int evaluations_ = 0;
 };
 
+/// mu_bar is O(1e-3): the optimiser sees mu / kMuScale.
+inline constexpr double kMuScale = 1e-3;
+
+/// What NLopt's constraint callbacks see: x = (variables, then t or s). The
+/// variables are the blades' changes, or with `assignment` (blade -> type)
+/// one value per blade type (the discrete design). The last evaluation is
+/// kept: NLopt asks for constraints and gradients at the same x.
+struct ConstraintContext {
+  Evaluator* evaluator = nullptr;
+  int variables = 0;
+  std::vector<int> assignment;  ///< empty: variable b is blade b's change
+  double margin = 0.0;          ///< problem B: mu_bar <= -margin
+  /// The blade pattern of the variables x[0 .. variables - 1].
+  std::vector<double> pattern(const double* x) const;
+  const Evaluation& at(const double* x);
+  const Evaluation& at(const std::vector<double>& variables) { return at(variables.data()); }
+  /// d(mu_i / kMuScale) / d x_j into grad[i * n + j], j < variables (the
+  /// blades of a type summed); the other entries of the row are zeroed.
+  void gradient_row(const Evaluation& e, unsigned i, unsigned n, double* grad) const;
+
+ private:
+  std::vector<double> last_x_;
+  Evaluation last_;
+  bool have_ = false;
+};
+
+/// NLopt inequality mconstraint of problem A (continuous and discrete):
+/// mu_i / kMuScale + t <= 0, t = x[n - 1]; `data` is a ConstraintContext.
+void margin_constraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
+                        void* data);
+
 /// The analysis itself (mistuning_design.cpp; its parameter table is in
 /// mistuning_design_entry.cpp).
 void run_mistuning_design(AnalysisRun& run);

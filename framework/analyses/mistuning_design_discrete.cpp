@@ -110,42 +110,44 @@ std::vector<double> screening_values(int types, double delta_max) {
 
 #ifdef ASTROMIC_HAVE_NLOPT
 
-namespace {
+std::vector<double> ConstraintContext::pattern(const double* x) const {
+  const std::vector<double> values(x, x + variables);
+  return assignment.empty() ? values : typed_pattern(assignment, values);
+}
 
-constexpr double kMuScale = 1e-3;  // mu_bar is O(1e-3): the optimiser sees mu / kMuScale
-
-struct TypedContext {
-  Evaluator* evaluator = nullptr;
-  std::vector<int> assignment;
-  int types = 0;
-  std::vector<double> last_values;
-  Evaluation last;
-  bool have = false;
-  const Evaluation& at(const std::vector<double>& values) {
-    if (!have || values != last_values) {
-      last = evaluator->evaluate(typed_pattern(assignment, values), true);
-      last_values = values;
-      have = true;
-    }
-    return last;
+const Evaluation& ConstraintContext::at(const double* x) {
+  const std::vector<double> values(x, x + variables);
+  if (!have_ || values != last_x_) {
+    last_ = evaluator->evaluate(pattern(x), true);
+    last_x_ = values;
+    have_ = true;
   }
-};
+  return last_;
+}
 
-// x = (v_1 .. v_k, t): mu_i / scale + t <= 0, d mu_i / d v_j = sum over type j's blades.
-void typed_constraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
-                       void* data) {
-  auto& c = *static_cast<TypedContext*>(data);
-  const std::vector<double> values(x, x + c.types);
-  const Evaluation& e = c.at(values);
+void ConstraintContext::gradient_row(const Evaluation& e, unsigned i, unsigned n,
+                                     double* grad) const {
+  for (unsigned j = 0; j < n; ++j) grad[i * n + j] = 0.0;
+  for (std::size_t b = 0; b < e.gradient[i].size(); ++b) {
+    const unsigned j =
+        assignment.empty() ? static_cast<unsigned>(b) : static_cast<unsigned>(assignment[b]);
+    grad[i * n + j] += e.gradient[i][b] / kMuScale;
+  }
+}
+
+void margin_constraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
+                        void* data) {
+  auto& c = *static_cast<ConstraintContext*>(data);
+  const Evaluation& e = c.at(x);
   for (unsigned i = 0; i < m; ++i) {
     result[i] = e.mu[i] / kMuScale + x[n - 1];
     if (!grad) continue;
-    for (unsigned j = 0; j < n; ++j) grad[i * n + j] = 0.0;
-    for (std::size_t b = 0; b < c.assignment.size(); ++b)
-      grad[i * n + static_cast<unsigned>(c.assignment[b])] += e.gradient[i][b] / kMuScale;
+    c.gradient_row(e, i, n, grad);
     grad[i * n + n - 1] = 1.0;
   }
 }
+
+namespace {
 
 double maximise_t(unsigned n, const double* x, double* grad, void*) {
   if (grad) {
@@ -156,10 +158,10 @@ double maximise_t(unsigned n, const double* x, double* grad, void*) {
 }
 
 void optimise_values(Evaluator& evaluator, const DiscreteSettings& s, TypedCandidate& c) {
-  TypedContext context;
+  ConstraintContext context;
   context.evaluator = &evaluator;
   context.assignment = c.assignment;
-  context.types = s.types;
+  context.variables = s.types;
   const int before = evaluator.evaluations();
   const unsigned n = static_cast<unsigned>(s.types + 1);
   nlopt::opt opt(s.algorithm == "LD_MMA" ? nlopt::LD_MMA : nlopt::LD_SLSQP, n);
@@ -171,7 +173,7 @@ void optimise_values(Evaluator& evaluator, const DiscreteSettings& s, TypedCandi
   opt.set_lower_bounds(lower);
   opt.set_upper_bounds(upper);
   opt.set_max_objective(maximise_t, nullptr);
-  opt.add_inequality_mconstraint(typed_constraints, &context,
+  opt.add_inequality_mconstraint(margin_constraints, &context,
                                  std::vector<double>(evaluator.constraint_count(), 1e-6));
   opt.set_xtol_abs(1e-4 * s.delta_max);
   opt.set_ftol_abs(1e-4);

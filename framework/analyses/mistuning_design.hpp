@@ -163,12 +163,7 @@ struct ScatterSettings {
   const statistics::AeroTable* table = nullptr;
 };
 
-struct ScatterResult {
-  std::size_t samples = 0, converged = 0, unconverged = 0, flutter = 0;
-  double p_flutter = std::nan(""), wilson_low = 0.0, wilson_high = 1.0;
-  double mu_mean = std::nan(""), mu_p05 = std::nan(""), mu_p50 = std::nan(""),
-         mu_p95 = std::nan("");
-  std::vector<double> mu;  ///< of the converged samples, ascending
+struct ScatterResult : statistics::SampleSummary {
   /// Spread 0: every sample is the nominal pattern, solved once.
   bool deterministic = false;
 };

@@ -236,17 +236,8 @@ ScatterResult scatter_probability(const model::Study& study, const OperatingPoin
       statistics::summarize_samples(outcomes, out.deterministic ? s.samples : 1);
   statistics::check_unconverged(sum, s.max_unconverged_fraction,
                                 "robustness, spread " + results::format_number(s.spread), units);
-  out.converged = sum.converged;
-  out.unconverged = sum.unconverged;
-  out.flutter = sum.flutter;
-  out.p_flutter = sum.p_flutter;
-  out.wilson_low = sum.wilson_low;
-  out.wilson_high = sum.wilson_high;
-  out.mu_mean = sum.mu_mean;
-  out.mu = sum.mu;
-  out.mu_p05 = sum.mu_p05;
-  out.mu_p50 = sum.mu_p50;
-  out.mu_p95 = sum.mu_p95;
+  static_cast<statistics::SampleSummary&>(out) = sum;
+  out.samples = s.samples;
   return out;
 }
 
@@ -467,11 +458,7 @@ std::string report_robustness(AnalysisRun& run, Evaluator& evaluator,
       j.set("pattern", p.name);
       j.set("spread", spreads[k]);
       j.set("samples", static_cast<std::int64_t>(r.samples));
-      j.set("converged", static_cast<std::int64_t>(r.converged));
-      j.set("unconverged", static_cast<std::int64_t>(r.unconverged));
-      j.set("flutter_count", static_cast<std::int64_t>(r.flutter));
-      j.set("p_flutter", r.p_flutter);
-      j.set("wilson_95", results::Json::numbers({r.wilson_low, r.wilson_high}));
+      statistics::add_counts(j, r);
       j.set("mu_bar_percentiles_5_50_95", results::Json::numbers({r.mu_p05, r.mu_p50, r.mu_p95}));
       j.set("deterministic", r.deterministic);
       j.set("verified_worst_mu_bar", p.verified_mu);

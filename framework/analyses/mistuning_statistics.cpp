@@ -739,11 +739,7 @@ void run_statistics(AnalysisRun& run) {
         e.set("pattern", s.patterns[p]);
         e.set("spread", s.spreads[j]);
         e.set("samples", static_cast<std::int64_t>(s.samples));
-        e.set("converged", static_cast<std::int64_t>(sum.converged));
-        e.set("unconverged", static_cast<std::int64_t>(sum.unconverged));
-        e.set("flutter_count", static_cast<std::int64_t>(sum.flutter));
-        e.set("p_flutter", sum.p_flutter);
-        e.set("wilson_95", results::Json::numbers({sum.wilson_low, sum.wilson_high}));
+        statistics::add_counts(e, sum);
         e.set("mu_bar_mean", sum.mu_mean);
         e.set("mu_bar_percentiles_5_50_95",
               results::Json::numbers({sum.mu_p05, sum.mu_p50, sum.mu_p95}));

@@ -48,4 +48,12 @@ void check_unconverged(const SampleSummary& summary, double max_fraction, const 
   throw ConvergenceError(o.str());
 }
 
+void add_counts(results::Json& j, const SampleSummary& summary) {
+  j.set("converged", static_cast<std::int64_t>(summary.converged));
+  j.set("unconverged", static_cast<std::int64_t>(summary.unconverged));
+  j.set("flutter_count", static_cast<std::int64_t>(summary.flutter));
+  j.set("p_flutter", summary.p_flutter);
+  j.set("wilson_95", results::Json::numbers({summary.wilson_low, summary.wilson_high}));
+}
+
 }  // namespace astromic::analyses::statistics

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "results/json.hpp"
+
 namespace astromic::analyses::statistics {
 
 /// One sample as the statistics count it.
@@ -30,6 +32,10 @@ struct SampleSummary {
 /// The summary of `outcomes`, each standing for `weight` samples (spread
 /// 0: one solve stands for all).
 SampleSummary summarize_samples(const std::vector<SampleOutcome>& outcomes, std::size_t weight = 1);
+
+/// Sets the summary's counts in `j`, in the results' order: converged,
+/// unconverged, flutter_count, p_flutter, wilson_95.
+void add_counts(results::Json& j, const SampleSummary& summary);
 
 /// Default of the `max_unconverged_fraction` keys.
 inline constexpr double kDefaultMaxUnconvergedFraction = 0.01;

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "analyses/modal.hpp"
+#include "model/frequency_iteration.hpp"
 
 namespace astromic::analyses {
 
@@ -217,22 +218,10 @@ MuNu mu_nu_change(cd gamma, cd dgamma) {
 
 std::vector<int> mode_phases(const CascadeEigenpair& pair, MistuningSymmetry symmetry, int blades,
                              Eigen::Index dofs) {
+  if (auto phases = model::phases_needed(pair, symmetry, blades, dofs)) return *phases;
   std::vector<int> all(blades);
   for (int r = 0; r < blades; ++r) all[r] = r;
-  if (symmetry == MistuningSymmetry::general) return all;
-  if (symmetry == MistuningSymmetry::alternate && blades % 2 != 0) return all;
-  int best = 0;
-  double energy = -1;
-  for (int r = 0; r < blades; ++r) {
-    const double e = pair.wave_coordinates.segment(r * dofs, dofs).squaredNorm();
-    if (e > energy) {
-      energy = e;
-      best = r;
-    }
-  }
-  if (symmetry == MistuningSymmetry::tuned) return {best};
-  const int partner = (best + blades / 2) % blades;
-  return {std::min(best, partner), std::max(best, partner)};
+  return all;
 }
 
 ModePencil mode_pencil(const model::Study& study, const OperatingPoint& op,

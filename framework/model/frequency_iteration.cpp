@@ -34,12 +34,9 @@ double mode_frequency_rad_s(const CascadeEigenpair& pair, double omega0_rad_s) {
   return root.real() * omega0_rad_s;
 }
 
-namespace {
-
-// Phases a mode needs: its own for a tuned cascade, its pair for alternate
-// mistuning, all of them otherwise (nullopt).
-std::optional<std::vector<int>> phases_of(const CascadeEigenpair& pair, MistuningSymmetry symmetry,
-                                          int blades, Eigen::Index dofs) {
+std::optional<std::vector<int>> phases_needed(const CascadeEigenpair& pair,
+                                              MistuningSymmetry symmetry, int blades,
+                                              Eigen::Index dofs) {
   if (symmetry == MistuningSymmetry::general) return std::nullopt;
   int best = 0;
   double energy = -1;
@@ -55,6 +52,8 @@ std::optional<std::vector<int>> phases_of(const CascadeEigenpair& pair, Mistunin
   const int partner = (best + blades / 2) % blades;
   return std::vector<int>{std::min(best, partner), std::max(best, partner)};
 }
+
+namespace {
 
 // Frequency of the mode's shape on the structure alone: sqrt of the
 // Rayleigh quotient sum_s Re(q_s^H K_s q_s) / sum_s q_s^H M_s q_s.
@@ -278,7 +277,7 @@ IteratedMode iterate_one(const Study& study, const AssembledCascade& cascade,
                          const IterationSettings& settings, const std::vector<char>& live) {
   const Eigen::Index dofs = cascade.blades.front().mass.rows();
   const int blades = static_cast<int>(cascade.blades.size());
-  const auto phases = phases_of(start, cascade.symmetry, blades, dofs);
+  const auto phases = phases_needed(start, cascade.symmetry, blades, dofs);
   ModeAlongFrequency track{
       study, cascade, op, omega0, phases ? &*phases : nullptr, settings.accuracy, 0, {}, 0.0};
   IteratedMode mode = plain_iteration(track, start, settings, live);
@@ -433,7 +432,7 @@ std::vector<double> fixed_point_residuals(const Study& study, const AssembledCas
                                           Accuracy accuracy) {
   const Eigen::Index dofs = cascade.blades.front().mass.rows();
   const auto phases =
-      phases_of(start, cascade.symmetry, static_cast<int>(cascade.blades.size()), dofs);
+      phases_needed(start, cascade.symmetry, static_cast<int>(cascade.blades.size()), dofs);
   ModeAlongFrequency track{study,    cascade, op, omega0_rad_s, phases ? &*phases : nullptr,
                            accuracy, 0,       {}, 0.0};
   std::vector<double> out;

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,13 @@ std::vector<CascadeEigenpair> solve_cascade(const Study& study, const AssembledC
                                             std::vector<StripAeroReport>* report = nullptr,
                                             Accuracy accuracy = Accuracy::exact,
                                             const std::vector<double>* strip_omega_rad_s = nullptr);
+
+/// Travelling-wave phases a mode of `pair` lives on: its dominant phase
+/// (tuned), that phase and its partner r + N/2 (alternate, N even);
+/// nullopt means all phases (general mistuning, or alternate with N odd).
+std::optional<std::vector<int>> phases_needed(const CascadeEigenpair& pair,
+                                              MistuningSymmetry symmetry, int blades,
+                                              Eigen::Index dofs);
 
 /// Iterates each of `start` (eigenpairs of a solve at omega0) to its own
 /// frequency. Independent modes run on study.threads threads; the result

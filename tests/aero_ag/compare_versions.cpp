@@ -20,23 +20,14 @@
 #include <exception>
 #include <string>
 
+#include "../common/seeded_stream.hpp"
 #include "supersonic_cascade.hpp"
 
 namespace {
 
-// splitmix64: the same stream on every platform and standard library.
-struct Stream {
-  std::uint64_t state;
-  double uniform(double lo, double hi) {
-    std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    z ^= z >> 31;
-    return lo + (hi - lo) * static_cast<double>(z >> 11) * 0x1.0p-53;
-  }
-};
+using Stream = astromic::testing::SeededStream;
 
-double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+using astromic::testing::cpu_seconds;
 
 }  // namespace
 

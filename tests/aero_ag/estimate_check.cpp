@@ -22,6 +22,7 @@
 #include <exception>
 #include <string>
 
+#include "../common/seeded_stream.hpp"
 #include "supersonic_cascade.hpp"
 
 namespace {
@@ -31,17 +32,7 @@ using astromic::AeroCoefficients;
 using astromic::supersonic::Resolution;
 using astromic::supersonic::SupersonicCascade;
 
-// splitmix64, as in compare_versions.cpp.
-struct Stream {
-  std::uint64_t state;
-  double uniform(double lo, double hi) {
-    std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    z ^= z >> 31;
-    return lo + (hi - lo) * static_cast<double>(z >> 11) * 0x1.0p-53;
-  }
-};
+using Stream = astromic::testing::SeededStream;
 
 double max_diff(const AeroCoefficients& x, const AeroCoefficients& y) {
   return std::max({std::abs(x.l_hh - y.l_hh), std::abs(x.l_ha - y.l_ha), std::abs(x.l_ah - y.l_ah),

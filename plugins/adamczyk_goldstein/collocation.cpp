@@ -131,25 +131,30 @@ void multiply_add(Complex alpha, const A& a, const B& b, bool accumulate, C&& c)
 
 // c = a b where a has a staircase of exact zeros: column l is zero above
 // row first_row[l] (the image rows, where node i reaches only upstream of
-// its Mach line). Column groups skip their zero rows; every entry of c
-// receives the same terms in the same order as in the full product, less
-// the exact zeros, so the result is the full product's.
+// its Mach line). Each block of kRows rows of c is one product over the
+// columns of a that are not zero in it (c written once: products of a few
+// columns at a time were bound by the loads and stores of c). Every entry
+// of c receives the same terms in the same order as in the full product,
+// less exact zeros, so the result is the full product's.
 void multiply_staircase(const Eigen::MatrixXcd& a, const Eigen::Ref<const Eigen::MatrixXcd>& b,
                         Eigen::MatrixXcd& c) {
   const int rows = static_cast<int>(a.rows()), inner = static_cast<int>(a.cols());
   c.setZero(rows, b.cols());
-  constexpr int kGroup = 8;
-  for (int l0 = 0; l0 < inner; l0 += kGroup) {
-    const int width = std::min(kGroup, inner - l0);
-    int top = rows;
-    for (int l = l0; l < l0 + width; ++l) {
-      int first = 0;
-      while (first < rows && a(first, l) == Complex(0.0)) ++first;
-      top = std::min(top, first);
-    }
-    if (top == rows) continue;
-    multiply_add(1.0, a.block(top, l0, rows - top, width), b.middleRows(l0, width), true,
-                 c.bottomRows(rows - top));
+  std::vector<int> first_row(static_cast<std::size_t>(inner));
+  for (int l = 0; l < inner; ++l) {
+    int first = 0;
+    while (first < rows && a(first, l) == Complex(0.0)) ++first;
+    first_row[l] = first;
+  }
+  constexpr int kRows = 16;
+  for (int r0 = 0; r0 < rows; r0 += kRows) {
+    const int height = std::min(kRows, rows - r0);
+    int width = 0;  // columns from `width` on are zero in these rows
+    for (int l = 0; l < inner; ++l)
+      if (first_row[l] < r0 + height) width = l + 1;
+    if (width == 0) continue;
+    multiply_add(1.0, a.block(r0, 0, height, width), b.topRows(width), false,
+                 c.middleRows(r0, height));
   }
 }
 

@@ -1,6 +1,7 @@
 #include "numerics/complex_dense.hpp"
 
 #include <algorithm>
+#include <vector>
 
 #include "numerics/lanes.hpp"
 
@@ -78,55 +79,112 @@ template <int L>
   }
 }
 
+// C(rows, j0 .. j0 + NC) += A(rows, :) Z for NV vectors of rows from
+// double offset i, Z = alpha B(:, j0 .. j0 + NC) given as z[l NC + c]: the
+// NV x NC accumulators stay in registers over the whole inner dimension, and
+// each load of A serves NC columns (the product was bound by the loads of A
+// before).
+template <int L, int NV, int NC>
+[[gnu::always_inline]] inline void multiply_tile(int k, const Complex* z, const Complex* a, int lda,
+                                                 double* const* cj, std::size_t i) {
+  using V = Vec<L>;
+  V acc[NC][NV];
+  for (int c = 0; c < NC; ++c)
+    for (int v = 0; v < NV; ++v) load_lanes(acc[c][v], cj[c] + i + v * L);
+  const V sign = alternating<L>(1.0);
+  for (int l = 0; l < k; ++l) {
+    const double* al = reinterpret_cast<const double*>(a + static_cast<std::ptrdiff_t>(l) * lda);
+    V av[NV], sw[NV];
+    for (int v = 0; v < NV; ++v) {
+      load_lanes(av[v], al + i + v * L);
+      sw[v] = swap_pairs<L>(av[v]);
+    }
+    for (int c = 0; c < NC; ++c) {
+      const Complex zc = z[l * NC + c];
+      const V re = broadcast<L>(zc.real()), im = broadcast<L>(zc.imag()) * sign;
+      for (int v = 0; v < NV; ++v) acc[c][v] = acc[c][v] + av[v] * re + sw[v] * im;
+    }
+  }
+  for (int c = 0; c < NC; ++c)
+    for (int v = 0; v < NV; ++v) store_lanes(cj[c] + i + v * L, acc[c][v]);
+}
+
+// Scratch of one product: alpha B for a column group, and the rows of A and
+// C past the last whole vector, packed into whole zero-padded vectors.
+struct MultiplyScratch {
+  std::vector<Complex> z;
+  std::vector<double> a_tail, c_tail;
+};
+
+// NC columns of C: row tiles of kRowVectors vectors, then of one vector,
+// then the rows past the last whole vector through the packed tail (the
+// same operations element by element, on zero padding beyond).
+template <int L, int NC>
+[[gnu::always_inline]] inline void multiply_columns(int m, int k, Complex alpha, const Complex* a,
+                                                    int lda, const Complex* b, int ldb,
+                                                    bool accumulate, Complex* c, int ldc,
+                                                    MultiplyScratch& scratch) {
+  constexpr int kRowVectors = L == 8 ? 4 : 2;
+  const std::size_t doubles = static_cast<std::size_t>(m) * 2;
+  const std::size_t whole = doubles / L * L, rest = doubles - whole;
+  double* cj[NC];
+  for (int q = 0; q < NC; ++q) {
+    cj[q] = reinterpret_cast<double*>(c + static_cast<std::ptrdiff_t>(q) * ldc);
+    if (!accumulate) std::fill(cj[q], cj[q] + doubles, 0.0);
+  }
+  Complex* z = scratch.z.data();
+  for (int l = 0; l < k; ++l)
+    for (int q = 0; q < NC; ++q)
+      z[l * NC + q] = alpha * b[l + static_cast<std::ptrdiff_t>(q) * ldb];
+  std::size_t i = 0;
+  for (; i + kRowVectors * L <= whole; i += kRowVectors * L)
+    multiply_tile<L, kRowVectors, NC>(k, z, a, lda, cj, i);
+  for (; i < whole; i += L) multiply_tile<L, 1, NC>(k, z, a, lda, cj, i);
+  if (rest > 0) {
+    double* tail[NC];
+    for (int q = 0; q < NC; ++q) {
+      tail[q] = scratch.c_tail.data() + q * L;
+      std::fill(tail[q], tail[q] + L, 0.0);
+      std::copy(cj[q] + whole, cj[q] + doubles, tail[q]);
+    }
+    multiply_tile<L, 1, NC>(k, z, reinterpret_cast<const Complex*>(scratch.a_tail.data()), L / 2,
+                            tail, 0);
+    for (int q = 0; q < NC; ++q) std::copy(tail[q], tail[q] + rest, cj[q] + whole);
+  }
+}
+
 // Column j of C is a sum over l of A's column l times alpha B(l, j),
-// accumulated in that order; the columns of C are held in registers in
-// chunks of four vectors.
+// accumulated in that order, each element as c + a re(z) + swap(a) (-im z,
+// im z) (the same bits however the rows and columns are tiled); columns in
+// groups of kColumns.
 template <int L>
 [[gnu::always_inline]] inline void multiply_body(int m, int n, int k, Complex alpha,
                                                  const Complex* a, int lda, const Complex* b,
                                                  int ldb, bool accumulate, Complex* c, int ldc) {
-  using V = Vec<L>;
-  constexpr int kChunk = 4 * L;  // doubles per register chunk
+  constexpr int kColumns = 4;
+  thread_local MultiplyScratch scratch;
+  scratch.z.resize(static_cast<std::size_t>(k) * kColumns);
+  scratch.c_tail.resize(static_cast<std::size_t>(kColumns) * L);
   const std::size_t doubles = static_cast<std::size_t>(m) * 2;
-  for (int j = 0; j < n; ++j) {
-    double* cj = reinterpret_cast<double*>(c + static_cast<std::ptrdiff_t>(j) * ldc);
-    if (!accumulate) std::fill(cj, cj + doubles, 0.0);
-    std::size_t i = 0;
-    for (; i + kChunk <= doubles; i += kChunk) {
-      V c0, c1, c2, c3;
-      load_lanes(c0, cj + i);
-      load_lanes(c1, cj + i + L);
-      load_lanes(c2, cj + i + 2 * L);
-      load_lanes(c3, cj + i + 3 * L);
-      for (int l = 0; l < k; ++l) {
-        const Complex z = alpha * b[l + static_cast<std::ptrdiff_t>(j) * ldb];
-        const V re = broadcast<L>(z.real()), im = alternating<L>(z.imag());
-        const double* al =
-            reinterpret_cast<const double*>(a + static_cast<std::ptrdiff_t>(l) * lda);
-        V a0, a1, a2, a3;
-        load_lanes(a0, al + i);
-        load_lanes(a1, al + i + L);
-        load_lanes(a2, al + i + 2 * L);
-        load_lanes(a3, al + i + 3 * L);
-        c0 = c0 + a0 * re + swap_pairs<L>(a0) * im;
-        c1 = c1 + a1 * re + swap_pairs<L>(a1) * im;
-        c2 = c2 + a2 * re + swap_pairs<L>(a2) * im;
-        c3 = c3 + a3 * re + swap_pairs<L>(a3) * im;
-      }
-      store_lanes(cj + i, c0);
-      store_lanes(cj + i + L, c1);
-      store_lanes(cj + i + 2 * L, c2);
-      store_lanes(cj + i + 3 * L, c3);
-    }
-    if (i < doubles) {
-      for (int l = 0; l < k; ++l) {
-        const Complex z = alpha * b[l + static_cast<std::ptrdiff_t>(j) * ldb];
-        const double* al =
-            reinterpret_cast<const double*>(a + static_cast<std::ptrdiff_t>(l) * lda);
-        axpy_body<L>(cj + i, al + i, z, doubles - i);
-      }
+  const std::size_t whole = doubles / L * L;
+  if (whole < doubles) {
+    scratch.a_tail.assign(static_cast<std::size_t>(k) * L, 0.0);
+    for (int l = 0; l < k; ++l) {
+      const double* al = reinterpret_cast<const double*>(a + static_cast<std::ptrdiff_t>(l) * lda);
+      std::copy(al + whole, al + doubles, scratch.a_tail.data() + static_cast<std::size_t>(l) * L);
     }
   }
+  // (Plain calls, no lambda: a lambda would not inherit the caller's target
+  // attribute, and the inlined lanes would be compiled for the baseline.)
+#define ASTROMIC_MULTIPLY_COLUMNS(count)                                                         \
+  multiply_columns<L, count>(m, k, alpha, a, lda, b + static_cast<std::ptrdiff_t>(j) * ldb, ldb, \
+                             accumulate, c + static_cast<std::ptrdiff_t>(j) * ldc, ldc, scratch)
+  int j = 0;
+  for (; j + kColumns <= n; j += kColumns) ASTROMIC_MULTIPLY_COLUMNS(kColumns);
+  if (n - j == 3) ASTROMIC_MULTIPLY_COLUMNS(3);
+  if (n - j == 2) ASTROMIC_MULTIPLY_COLUMNS(2);
+  if (n - j == 1) ASTROMIC_MULTIPLY_COLUMNS(1);
+#undef ASTROMIC_MULTIPLY_COLUMNS
 }
 
 ASTROMIC_NUMERICS_VERSIONS(void, multiply, multiply_body,

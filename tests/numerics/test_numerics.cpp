@@ -4,6 +4,7 @@
 // known solutions (run on every instruction set by ctest: NumericsOn_*).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <complex>
 #include <cstdint>
@@ -231,6 +232,34 @@ TEST(NumericsComplexDense, ProductAndScaledSumMatchTheTextbookLoops) {
   for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += alpha * source[i];
   astromic::numerics::complex_add_scaled(target.data(), alpha, source.data(), target.size());
   for (std::size_t i = 0; i < sum.size(); ++i) EXPECT_LT(std::abs(target[i] - sum[i]), 1e-15);
+}
+
+// Products of the shapes the cascade codes use (column groups of four and
+// a remainder of three, row tiles of several vectors, a tail past the last
+// whole vector), against the textbook loop summed in the same order: the
+// tiling changes neither the terms nor their order, so the bits agree.
+TEST(NumericsComplexDense, TiledProductsGiveTheBitsOfTheTextbookLoop) {
+  for (const auto [m, n, k] : {std::array<int, 3>{37, 11, 9}, std::array<int, 3>{7, 6, 40},
+                               std::array<int, 3>{16, 4, 1}, std::array<int, 3>{45, 1, 23}}) {
+    const int lda = m + 3, ldb = k + 2, ldc = m + 1;
+    const cd alpha(-0.5, 1.25);
+    std::vector<cd> a(lda * k), b(ldb * n), c(ldc * n), expected(ldc * n);
+    for (std::size_t i = 0; i < a.size(); ++i) a[i] = cd(std::sin(0.37 * i), std::cos(0.71 * i));
+    for (std::size_t i = 0; i < b.size(); ++i) b[i] = cd(1.0 / (2.0 + i), std::sin(1.3 * i));
+    for (std::size_t i = 0; i < c.size(); ++i) c[i] = expected[i] = cd(0.01 * i, 0.3);
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < m; ++i)
+        for (int l = 0; l < k; ++l) {
+          // c + a re(z) + (swap a)(-im z, im z), as the library documents.
+          const cd z = alpha * b[l + j * ldb], x = a[i + l * lda];
+          cd& e = expected[i + j * ldc];
+          e = cd(e.real() + x.real() * z.real() + x.imag() * (-z.imag()),
+                 e.imag() + x.imag() * z.real() + x.real() * z.imag());
+        }
+    astromic::numerics::complex_multiply(m, n, k, alpha, a.data(), lda, b.data(), ldb, true,
+                                         c.data(), ldc);
+    for (std::size_t i = 0; i < c.size(); ++i) EXPECT_EQ(c[i], expected[i]) << m << " " << i;
+  }
 }
 
 // set_simd_level switches the library's functions and caps at the processor.

@@ -18,8 +18,13 @@ target_compile_features(astromic_ag_core PUBLIC cxx_std_20)
 # inf/nan recovery (a library call per operation otherwise). No FMA
 # contraction (also a PUBLIC option of astromic_numerics): results
 # independent of ASTROMIC_SIMD.
+# No errno from the math functions: with it every sqrt carries a branch to
+# the library call for negative arguments, and the loops over node pairs
+# (Bessel arguments) stay scalar. The results are the same bits (sqrt is
+# correctly rounded either way).
 target_compile_options(astromic_ag_core PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fcx-limited-range>
-                                                $<$<CXX_COMPILER_ID:GNU>:-ffp-contract=off>)
+                                                $<$<CXX_COMPILER_ID:GNU>:-ffp-contract=off>
+                                                $<$<CXX_COMPILER_ID:GNU>:-fno-math-errno>)
 
 add_library(astromic_adamczyk_goldstein_static STATIC ag_plugin.cpp)
 target_link_libraries(astromic_adamczyk_goldstein_static PUBLIC astromic_ag_core)

@@ -94,8 +94,12 @@ BesselPair bessel_j01(double z);
 /// J0 and J1 at n points; J1 alone at n points.
 void bessel_j01_many(const double* z, double* j0, double* j1, int n);
 void bessel_j1_many(const double* z, double* j1, int n);
-/// J1(z)/z from J1(z), regular at z = 0; and from z alone.
-double j1_over_z(double z, double j1);
+/// J1(z)/z from J1(z), regular at z = 0 (inline: it is called per node pair
+/// of the image rows); and from z alone.
+inline double j1_over_z(double z, double j1) {
+  if (z < 1e-3) return 0.5 - z * z / 16.0 + z * z * z * z / 384.0;
+  return j1 / z;
+}
 double j1_over_z(double z);
 /// The pressure kernel H(r) = (i k + d/dr)[e^{-i nu r} J0(lambda r)] and its
 /// phase-free part kernel_h0 = e^{i nu r} H(r), the latter at n radii.
@@ -129,6 +133,7 @@ class Mesh {
   int n_blade_panels() const { return n_blade_panels_; }
   const std::vector<Panel>& panels() const { return panels_; }
   double x(int i) const { return x_[i]; }
+  const double* x_data() const { return x_.data(); }
   double w(int i) const { return w_[i]; }
   double end() const { return panels_.back().b; }
   const GaussRule& rule() const { return rule_; }

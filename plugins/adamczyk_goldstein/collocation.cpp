@@ -429,14 +429,19 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
         const Complex factor = weight * (-g.lambda * g.lambda * by) * unit_phase(-g.nu * big_x);
         const int last = mesh.find_panel(u);
         const int full_end = mesh.panels()[last].first;
+        // Raw pointers: the loops vectorise (through the vectors they would not).
+        const double* __restrict node_x = mesh.x_data();
+        double* __restrict z = bessel_z.data();
+        double* __restrict j1 = bessel_j1.data();
+        const double lambda = g.lambda;
         for (int j = 0; j < full_end; ++j) {
-          const double du = u - mesh.x(j);
-          bessel_z[j] = g.lambda * std::sqrt(du * (du + 2.0 * by));
+          const double du = u - node_x[j];
+          z[j] = lambda * std::sqrt(du * (du + 2.0 * by));
         }
-        bessel_j1_many(bessel_z.data(), bessel_j1.data(), full_end);
-        for (int j = 0; j < full_end; ++j) {
-          row[j] += factor * node_phase[j] * j1_over_z(bessel_z[j], bessel_j1[j]);
-        }
+        bessel_j1_many(z, j1, full_end);
+        const Complex* __restrict phase = node_phase.data();
+        Complex* __restrict out = row.data();
+        for (int j = 0; j < full_end; ++j) out[j] += factor * phase[j] * j1_over_z(z[j], j1[j]);
         const Panel& pn = mesh.panels()[last];
         const double ub = std::min(u, pn.b);
         if (ub <= pn.a) return;

@@ -138,10 +138,6 @@ BesselPair bessel_j01(double z) {
 }
 
 // J1(z)/z from J1(z), regular at z = 0 (series below z = 1e-3).
-double j1_over_z(double z, double j1) {
-  if (z < 1e-3) return 0.5 - z * z / 16.0 + z * z * z * z / 384.0;
-  return j1 / z;
-}
 double j1_over_z(double z) { return j1_over_z(z, z < 1e-3 ? 0.0 : bessel_j01(z).j1); }
 
 // J1 and, with kWithJ0, J0 at n points. The Clenshaw recurrences are

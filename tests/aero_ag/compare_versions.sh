@@ -12,7 +12,7 @@
 #   mkdir /tmp/ag_main && git archive main plugins/adamczyk_goldstein plugins/numerics sdk |
 #     tar -x -C /tmp/ag_main
 # Both cores are compiled here with the plugin's flags (-O3,
-# -fcx-limited-range, -ffp-contract=off) into /tmp/astromic_ag_compare.
+# -fcx-limited-range, -ffp-contract=off, -fno-math-errno) into /tmp/astromic_ag_compare.
 set -euo pipefail
 old_tree=$(cd "$1" && pwd)
 count=${2:-300}
@@ -30,7 +30,7 @@ build() {  # tree output
   if grep -q astromic_numerics "$tree/plugins/adamczyk_goldstein/CMakeLists.txt"; then
     sources+=("$tree"/plugins/numerics/*.cpp)
   fi
-  g++ -std=c++20 -O3 -DNDEBUG -fcx-limited-range -ffp-contract=off \
+  g++ -std=c++20 -O3 -DNDEBUG -fcx-limited-range -ffp-contract=off -fno-math-errno \
     -I"$tree/plugins/adamczyk_goldstein" -I"$tree/plugins/numerics/include" \
     -I"$tree/sdk/include" -isystem /usr/include/eigen3 \
     "$new_tree/tests/aero_ag/compare_versions.cpp" "${sources[@]}" "$tree/sdk/src/errors.cpp" \

@@ -270,9 +270,10 @@ void far_kernel_samples(const Mesh& mesh, int nc, SigmaFree& out) {
 // are sum a_2l T_l(w) and the odd ones u sum a_2l+1 V_l(w) (T_2l+1(u) = u V_l(w),
 // V the third-kind polynomials); K_far(-r) flips the sign of the odd part, so
 // one pair gives both entries (i, j) and (j, i), at half the work of summing
-// every pair in full. The pairs form the inner, vectorisable loop.
+// every pair in full. The pairs form the inner, vectorisable loop. Added to
+// `system` in place.
 void far_kernel_by_series(const SigmaFree& parts, const Mesh& mesh, const Eigen::VectorXcd& kc,
-                          Eigen::MatrixXcd& k_far) {
+                          Eigen::MatrixXcd& system) {
   const int nc = static_cast<int>(kc.size());
   const Eigen::VectorXcd a = parts.far_cos * kc * (2.0 / nc);  // a_0 doubled here
   const std::size_t pairs = parts.far_u.size();
@@ -296,8 +297,8 @@ void far_kernel_by_series(const SigmaFree& parts, const Mesh& mesh, const Eigen:
       const double u = parts.far_u[q];
       const Complex even(even_re[q], even_im[q]);
       const Complex odd(u * odd_re[q], u * odd_im[q]);
-      k_far(i, j) = mesh.w(j) * (even + odd);
-      if (i != j) k_far(j, i) = mesh.w(i) * (even - odd);
+      system(i, j) += mesh.w(j) * (even + odd);
+      if (i != j) system(j, i) += mesh.w(i) * (even - odd);
     }
 }
 
@@ -567,9 +568,7 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
       phase_weights(own, g.sigma, weights);
       kc = exponential_sums(own, weights, rc);
     }
-    Eigen::MatrixXcd k_far(nb, nb);
-    far_kernel_by_series(*parts, mesh, kc, k_far);
-    system += k_far;
+    far_kernel_by_series(*parts, mesh, kc, system);
   }
   Eigen::MatrixXcd rhs(nb, 2);
   rhs.col(0) = w_plunge;

@@ -106,6 +106,8 @@ double j1_over_z(double z);
 Complex kernel_h0(const CascadeGeometry& g, double r);
 Complex kernel_h(const CascadeGeometry& g, double r);
 void kernel_h0_many(const CascadeGeometry& g, const double* r, Complex* out, int n);
+/// kernel_h at n radii (the same bits as kernel_h point by point).
+void kernel_h_many(const CascadeGeometry& g, const double* r, Complex* out, int n);
 /// Window weights W(q/N), q = 0..N, of the windowed upstream image sum.
 std::vector<double> window_weights(int n, double margin);
 

@@ -197,10 +197,17 @@ Eigen::MatrixXcd pressure_matrix(const CascadeGeometry& g, const Mesh& mesh) {
     for (int j = 0; j < pn.first; ++j) radius[j] = xi - mesh.x(j);
     kernel_h0_many(g, radius.data(), kernel.data(), pn.first);
     for (int j = 0; j < pn.first; ++j) to_p(i, j) += phase_out * phase_in[j] * kernel[j];
+    // The own panel's part by a Gauss rule on [a, x_i] (kernel values in one batch).
+    double t[kMaxNodes], r[kMaxNodes];
+    Complex h[kMaxNodes];
     for (int m = 0; m < p; ++m) {
-      const double t = 0.5 * (pn.a + xi) + 0.5 * (xi - pn.a) * rule.t[m];
-      const Complex v = 0.5 * (xi - pn.a) * rule.w[m] * kernel_h(g, xi - t);
-      mesh.lagrange(last, t, lag);
+      t[m] = 0.5 * (pn.a + xi) + 0.5 * (xi - pn.a) * rule.t[m];
+      r[m] = xi - t[m];
+    }
+    kernel_h_many(g, r, h, p);
+    for (int m = 0; m < p; ++m) {
+      const Complex v = 0.5 * (xi - pn.a) * rule.w[m] * h[m];
+      mesh.lagrange(last, t[m], lag);
       for (int k = 0; k < p; ++k) to_p(i, pn.first + k) += v * lag[k];
     }
   }
@@ -374,10 +381,16 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
       for (int i = 0; i < first; ++i) radius[i] = xj - mesh.x(i);
       kernel_h0_many(g, radius.data(), kernel.data(), first);
       for (int i = 0; i < first; ++i) b(j, i) = phase_out * phase_in[i] * kernel[i];
+      double t[kMaxNodes], r[kMaxNodes];
+      Complex h[kMaxNodes];
       for (int m = 0; m < p; ++m) {
-        const double t = 0.5 * (pn.a + xj) + 0.5 * (xj - pn.a) * rule.t[m];
-        const Complex v = 0.5 * (xj - pn.a) * rule.w[m] * kernel_h(g, xj - t);
-        mesh.lagrange(static_cast<int>(pi), t, lag);
+        t[m] = 0.5 * (pn.a + xj) + 0.5 * (xj - pn.a) * rule.t[m];
+        r[m] = xj - t[m];
+      }
+      kernel_h_many(g, r, h, p);
+      for (int m = 0; m < p; ++m) {
+        const Complex v = 0.5 * (xj - pn.a) * rule.w[m] * h[m];
+        mesh.lagrange(static_cast<int>(pi), t[m], lag);
         for (int k = 0; k < p; ++k) c(j, k) += v * lag[k];
       }
     }
@@ -447,12 +460,17 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
         const double ub = std::min(u, pn.b);
         if (ub <= pn.a) return;
         double lag[kMaxNodes];
+        double t[kMaxNodes], zt[kMaxNodes], j1t[kMaxNodes];
         for (int m = 0; m < p; ++m) {
-          const double t = 0.5 * (pn.a + ub) + 0.5 * (ub - pn.a) * rule.t[m];
-          const double du = u - t;
-          const Complex v = factor * (0.5 * (ub - pn.a) * rule.w[m]) * unit_phase(g.nu * t) *
-                            j1_over_z(g.lambda * std::sqrt(du * (du + 2.0 * by)));
-          mesh.lagrange(last, t, lag);
+          t[m] = 0.5 * (pn.a + ub) + 0.5 * (ub - pn.a) * rule.t[m];
+          const double du = u - t[m];
+          zt[m] = g.lambda * std::sqrt(du * (du + 2.0 * by));
+        }
+        bessel_j1_many(zt, j1t, p);
+        for (int m = 0; m < p; ++m) {
+          const Complex v = factor * (0.5 * (ub - pn.a) * rule.w[m]) * unit_phase(g.nu * t[m]) *
+                            j1_over_z(zt[m], j1t[m]);
+          mesh.lagrange(last, t[m], lag);
           for (int k = 0; k < p; ++k) row[pn.first + k] += v * lag[k];
         }
       };

@@ -223,6 +223,11 @@ Complex kernel_h(const CascadeGeometry& g, double r) {
   return unit_phase(-g.nu * r) * kernel_h0(g, r);
 }
 
+void kernel_h_many(const CascadeGeometry& g, const double* r, Complex* out, int n) {
+  kernel_h0_many(g, r, out, n);
+  for (int i = 0; i < n; ++i) out[i] = unit_phase(-g.nu * r[i]) * out[i];
+}
+
 // Modified Bessel I0 by its power series (z <= 40 here; converged to 1e-16).
 double bessel_i0(double z) {
   const double q = 0.25 * z * z;

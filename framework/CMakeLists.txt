@@ -30,6 +30,8 @@ add_library(astromic_framework STATIC
   analyses/stability_map_bytes.cpp
   analyses/section_comparison.cpp
   analyses/flutter_boundary_checks.cpp
+  analyses/flutter_boundary_first_crossing.cpp
+  analyses/flutter_boundary_vg.cpp
   analyses/run_study.cpp
   analyses/sensitivities.cpp
   analyses/sensitivities_analysis.cpp

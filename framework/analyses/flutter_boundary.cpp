@@ -2,21 +2,22 @@
 // at a fixed axial Mach number, or the transpose) the stability map gives
 // every interval with mu_bar > 0 and its kind (analyses/stability_map.hpp);
 // the boundary is then a definition: the start of the first sustained
-// interval, with the first instability of any kind beside it.
+// interval, with the first instability of any kind beside it. With method =
+// "first_crossing" each line is instead searched for the first sign change a
+// regular scan brackets (analyses/flutter_boundary_first_crossing.hpp), the
+// search the map replaced, kept to measure the map's cost beside it.
 #include <algorithm>
 #include <atomic>
-#include <boost/math/tools/toms748_solve.hpp>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
-#include <map>
 #include <numbers>
 #include <sstream>
-#include <thread>
-#include <tuple>
 
 #include "analyses/analysis.hpp"
 #include "analyses/cascade_modes.hpp"
+#include "analyses/flutter_boundary_first_crossing.hpp"
+#include "analyses/flutter_boundary_internal.hpp"
 #include "analyses/stability_map.hpp"
 #include "model/distributed.hpp"
 #include "model/parallel.hpp"
@@ -58,78 +59,6 @@ results::Json mode_json(const CascadeMode& m) {
   return j;
 }
 
-// The V-g / V-f plot of one line: mu_bar, damping ratio and frequency of the
-// least stable modes along x, the unstable intervals shaded.
-void plot_line(AnalysisRun& run, const LineMap& line, std::size_t index, bool over_speed) {
-  const std::string stem = "vg_line" + std::to_string(index + 1);
-  // One data block per mode (phase and family), so gnuplot draws each mode's
-  // own curve; points where it is not among the least stable are left out.
-  std::map<std::pair<int, std::string>, std::vector<std::tuple<double, double, double, double>>>
-      by_mode;
-  for (const auto& s : line.samples) {
-    for (const auto& m : s.least_stable) {
-      by_mode[{m.summary.ibpa_index, to_string(m.summary.family)}].emplace_back(
-          over_speed ? s.x * kRpmPerRadS : s.x, m.summary.mu_bar, m.summary.damping_ratio,
-          m.summary.frequency_hz);
-    }
-  }
-  std::ostringstream data, envelope;
-  std::vector<std::string> titles;
-  for (const auto& [key, points] : by_mode) {
-    std::ostringstream title;
-    title << key.second << " r=" << key.first;
-    titles.push_back(title.str());
-    for (const auto& [x, mu, zeta, f] : points)
-      data << csv_number(x) << " " << csv_number(mu) << " " << csv_number(zeta) << " "
-           << csv_number(f) << "\n";
-    data << "\n\n";
-  }
-  for (const auto& s : line.samples)
-    envelope << csv_number(over_speed ? s.x * kRpmPerRadS : s.x) << " " << csv_number(s.mu_bar)
-             << " " << csv_number(s.critical.summary.frequency_hz) << "\n";
-  run.out.write_text(stem + ".dat", data.str());
-  run.out.write_text(stem + "_least_stable.dat", envelope.str());
-  std::ostringstream body;
-  std::ostringstream fixed;
-  fixed << (over_speed ? "axial Mach " : "rotor speed ") << plots::label_number(line.fixed)
-        << (over_speed ? "" : " rad/s");
-  const std::string xlabel = over_speed ? "rotor speed (rev/min)" : "axial Mach number";
-  body << "set multiplot layout 2,1 title "
-       << plots::study_title("V-g / V-f at " + fixed.str() + " (shaded: {/Symbol m} > 0)",
-                             run.study)
-       << "\nset grid\nset key outside right top\n";
-  int object = 1;
-  for (const auto& iv : line.intervals) {
-    const double a = over_speed ? iv.start * kRpmPerRadS : iv.start;
-    const double b = over_speed ? iv.end * kRpmPerRadS : iv.end;
-    // A spike narrower than a pixel stays visible: at least 0.2 % of the axis.
-    const double span = line.samples.back().x - line.samples.front().x;
-    const double pad = 0.002 * (over_speed ? span * kRpmPerRadS : span);
-    body << "set object " << object++ << " rect from " << csv_number(a - pad) << ", graph 0 to "
-         << csv_number(b + pad) << ", graph 1 back fc rgb '"
-         << (iv.sustained ? "#f4a582" : "#fddbc7") << "' fs solid 0.6 noborder\n";
-  }
-  std::vector<plots::PointMark> marks;  // where a strip's model switches or a resonance lies
-  for (const auto& b : line.breakpoints)
-    marks.push_back({over_speed ? b.x * kRpmPerRadS : b.x,
-                     b.kind == Breakpoint::Kind::transonic ? "switch" : "resonance"});
-  body << plots::vertical_marks(marks, 100);
-  body << "set xlabel " << plots::quoted(xlabel) << "\nset ylabel '{/Symbol m} (> 0: flutter)'\n"
-       << "plot 'vg_line" << index + 1
-       << "_least_stable.dat' using 1:2 with lines lw 3 lc rgb 'black' title 'least stable'";
-  for (std::size_t m = 0; m < titles.size(); ++m)
-    body << ", '" << stem << ".dat' index " << m << " using 1:2 with points pt 7 ps 0.6 title "
-         << plots::quoted(titles[m]);
-  body << "\nset ylabel 'frequency (Hz)'\nplot 'vg_line" << index + 1
-       << "_least_stable.dat' using 1:3 with lines lw 3 lc rgb 'black' title 'least stable'";
-  for (std::size_t m = 0; m < titles.size(); ++m)
-    body << ", '" << stem << ".dat' index " << m << " using 1:4 with points pt 7 ps 0.6 title "
-         << plots::quoted(titles[m]);
-  body << "\nunset multiplot\n";
-  const auto plot = plots::render(run.out.path(""), stem, body.str(), 1100, 900);
-  if (!plot.rendered) run.progress.report(plot.message);
-}
-
 void run_boundary(AnalysisRun& run) {
   const ParameterSet& p = run.study.analysis_parameters;
   const CascadeModesSettings settings = read_mode_settings(p);
@@ -151,6 +80,8 @@ void run_boundary(AnalysisRun& run) {
   base.mu_floor = p.get_real("mu_bar_floor");
   base.max_evaluations = static_cast<int>(p.get_int("max_evaluations"));
   base.tracked_modes = static_cast<int>(p.get_int("vg_modes"));
+  const std::string method = p.get_string("method");
+  const bool map_method = method == "map";
 
   std::atomic<long> lines_done{0};
   // One line per work unit (threads, MPI ranks), in a fixed order; every
@@ -161,7 +92,9 @@ void run_boundary(AnalysisRun& run) {
       [&](std::size_t i) {
         LineSpec spec = base;
         spec.fixed = fixed[i];
-        std::string bytes = encode_line_map(map_line(run.study, spec, settings));
+        std::string bytes =
+            encode_line_map(map_method ? map_line(run.study, spec, settings)
+                                       : first_crossing_line(run.study, spec, settings));
         run.progress.step("flutter_boundary: lines mapped", ++lines_done,
                           static_cast<long>(fixed.size()));
         return bytes;
@@ -215,7 +148,7 @@ void run_boundary(AnalysisRun& run) {
   std::string previous_mode;
   for (std::size_t li = 0; li < lines.size(); ++li) {
     const LineMap& line = lines[li];
-    plot_line(run, line, li, over_speed);
+    plot_vg_line(run, line, li, over_speed);
     for (const auto& s : line.samples) {
       for (std::size_t k = 0; k < s.least_stable.size(); ++k) {
         const auto& m = s.least_stable[k].summary;
@@ -246,6 +179,7 @@ void run_boundary(AnalysisRun& run) {
     line_json.set("breakpoints", std::move(bps));
     results::Json ivs = results::Json::array();
     for (const auto& iv : line.intervals) {
+      if (!map_method) break;  // the first crossing knows no interval
       const auto& s = iv.critical.summary;
       intervals_csv.add_row(
           {csv_number(line.fixed), csv_number(iv.start), csv_number(iv.end), csv_number(iv.width),
@@ -295,7 +229,9 @@ void run_boundary(AnalysisRun& run) {
       results::Json m = results::Json::object();
       m.set(fixed_key, line.fixed);
       m.set("reason", first ? "unstable only in intervals narrower than the sustained width"
-                            : "stable over the whole search range");
+                      : !map_method && line.samples.front().mu_bar > 0.0
+                          ? "unstable already at the lower end of the search range"
+                          : "stable over the whole search range");
       if (first) {
         m.set("first_unstable", first->start);
         m.set("first_unstable_kind", first->kind);
@@ -312,8 +248,8 @@ void run_boundary(AnalysisRun& run) {
     csv.add_row({csv_number(mach), csv_number(speed), csv_number(speed * kRpmPerRadS),
                  csv_number(tip_mach), csv_number(s.frequency_hz), csv_number(s.ibpa_deg),
                  to_string(s.family), csv_number(iv.start_mu_bar), std::to_string(line.evaluations),
-                 iv.kind, csv_number(first->start), first->kind, csv_number(first->width),
-                 unconverged ? "false" : "true"});
+                 iv.kind, csv_number(first->start), first->kind,
+                 map_method ? csv_number(first->width) : "", unconverged ? "false" : "true"});
     results::Json j = results::Json::object();
     j.set("axial_mach", mach);
     j.set("rotor_speed_rad_s", speed);
@@ -330,7 +266,7 @@ void run_boundary(AnalysisRun& run) {
     j.set("detail", iv.detail);
     j.set("first_unstable", first->start);
     j.set("first_unstable_kind", first->kind);
-    j.set("first_unstable_width", first->width);
+    if (map_method) j.set("first_unstable_width", first->width);
     j.set("first_unstable_detail", first->detail);
     j.set("converged", !unconverged);
     boundary.push(std::move(j));
@@ -354,11 +290,12 @@ void run_boundary(AnalysisRun& run) {
     crossing_kinds.push_back(iv.kind);
   }
   run.out.write_text("boundary.csv", csv.to_string());
-  run.out.write_text("unstable_intervals.csv", intervals_csv.to_string());
+  if (map_method) run.out.write_text("unstable_intervals.csv", intervals_csv.to_string());
   run.out.write_text("vg.csv", vg_csv.to_string());
   run.out.write_text("boundary.dat", data.str());
   run.out.write_text("switch_points.dat", switches.str());
-  run.out.write_text("unstable_intervals.dat", shaded.str());
+  if (map_method) run.out.write_text("unstable_intervals.dat", shaded.str());
+  run.results.set("method", method);
   run.results.set("sweep", over_speed ? "rotor_speed" : "axial_mach");
   run.results.set("sustained_width", base.sustained_width);
   run.results.set("boundary", std::move(boundary));
@@ -382,12 +319,13 @@ void run_boundary(AnalysisRun& run) {
           "point'";
     }
   }
-  body
-      << "plot 'unstable_intervals.dat' using 1:2:3:4:($5 > 0 ? 0xf4a582 : 0xfddbc7) with "
-         "boxxyerror fs solid 0.6 noborder lc rgb variable title 'unstable (mu > 0; pale: narrower "
-         "than the sustained width)', "
-      << "'boundary.dat' using 1:2 with linespoints lw 2 pt 7 lc rgb '#1f77b4' title "
-         "'sustained boundary'";
+  body << "plot "
+       << (map_method ? "'unstable_intervals.dat' using 1:2:3:4:($5 > 0 ? 0xf4a582 : 0xfddbc7) "
+                        "with boxxyerror fs solid 0.6 noborder lc rgb variable title 'unstable "
+                        "(mu > 0; pale: narrower than the sustained width)', "
+                      : "")
+       << "'boundary.dat' using 1:2 with linespoints lw 2 pt 7 lc rgb '#1f77b4' title "
+       << (map_method ? "'sustained boundary'" : "'first crossing of the scan'");
   if (const std::string marks = plots::kind_marks("boundary.dat", crossing_kinds, 1, 2, 4);
       !marks.empty())
     body << ", " << marks;
@@ -465,6 +403,16 @@ AnalysisEntry flutter_boundary_analysis() {
       "sustained flutter boundary";
   auto& params = entry.definition.parameters;
   params = {
+      {"method",
+       ParameterType::string,
+       "",
+       ParameterValue{std::string("map")},
+       {},
+       {},
+       {"map", "first_crossing"},
+       "map: every unstable interval, the boundary by definition; first_crossing: the first sign "
+       "change a regular scan of scan_points brackets, refined (depends on the scan; for cost "
+       "comparisons)"},
       {"sweep",
        ParameterType::string,
        "",

@@ -23,7 +23,7 @@ add_executable(test_framework
   test_mistuning_stability.cpp test_results_safety.cpp test_cli_safety.cpp
   test_honest_results.cpp test_plugin_isolation.cpp test_early_checks.cpp
   test_transonic_rule.cpp test_fixed_points.cpp test_stability_map.cpp
-  test_cli_outputs.cpp test_results_format.cpp test_outputs_polish.cpp)
+  test_cli_outputs.cpp test_results_format.cpp test_outputs_polish.cpp test_first_crossing.cpp)
 target_link_libraries(test_framework PRIVATE astromic_builtins GTest::gtest_main)
 target_compile_definitions(test_framework PRIVATE
   ASTROMIC_CLI="$<TARGET_FILE:astromic>"

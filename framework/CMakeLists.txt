@@ -40,6 +40,9 @@ add_library(astromic_framework STATIC
   analyses/mistuning_design_discrete.cpp
   analyses/mistuning_design_entry.cpp
   analyses/mistuning_statistics.cpp
+  analyses/mistuning_statistics_settings.cpp
+  analyses/mistuning_statistics_units.cpp
+  analyses/mistuning_statistics_outputs.cpp
   analyses/mistuning_statistics_aero_table.cpp
   analyses/mistuning_statistics_random.cpp
   analyses/mistuning_statistics_solver.cpp

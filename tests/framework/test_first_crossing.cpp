@@ -148,25 +148,24 @@ TEST(FirstCrossing, UnstableAtTheLowerEndOrStableThroughoutFindsNothing) {
 }
 
 TEST(FirstCrossing, AJumpInTheBracketIsProbedAndNamed) {
-  // mu_bar jumps across zero at x = 510 where the strip's model changes.
+  // mu_bar jumps by 3e-3, across zero, at x = 510, where the strip's model
+  // changes (a strip reaching chordwise Mach 1).
   Breakpoint jump;
   jump.kind = Breakpoint::Kind::transonic;
   jump.x = 510.0;
   jump.mach_limit = 1.0;
   const auto jumping = [](double x) {
-    MapSample s;
-    s.x = x;
-    s.mu_bar = x < 510.0 ? -1e-3 + 1e-6 * (x - 400.0) : 2e-3;
-    s.critical.summary.mu_bar = s.mu_bar;
-    s.strip_models = {x < 510.0 ? "sub (rule a)" : "super (rule b)"};
-    s.strip_span = {0.9};
+    const bool above = x >= 510.0;
+    MapSample s = sample_of(x, above ? 3e-3 : 0.0, 0.0, 0.0);
+    s.strip_models = {above ? "supersonic (rule b)" : "subsonic (rule a)"};
     return s;
   };
   const LineMap search = analyses::first_crossing_samples(spec_with(6), {jump}, jumping);
   EXPECT_GT(first_crossing_at(search), 510.0);
   EXPECT_LT(first_crossing_at(search), 510.0 * (1.0 + 0.5e-3));
   EXPECT_EQ(search.intervals[0].start_kind, "jump");
-  EXPECT_NE(search.intervals[0].detail.find("sub (rule a) -> super (rule b)"), std::string::npos)
+  EXPECT_NE(search.intervals[0].detail.find("subsonic (rule a) -> supersonic (rule b)"),
+            std::string::npos)
       << search.intervals[0].detail;
   // The pair straddling the jump settles it: the scan up to 550, and two.
   EXPECT_EQ(search.evaluations, 6);

@@ -28,14 +28,13 @@ namespace {
 
 constexpr double kSustainedOnset = 560.0;  // mu_bar = 1e-5 (x - 560) behind everything
 
+// x in [400, 650], brackets final below 0.1 %, sustained from 4 % of the range.
 LineSpec spec_with(int scan_points) {
-  LineSpec spec;
-  spec.lo = 400.0;
-  spec.hi = 650.0;
-  spec.scan_points = scan_points;
-  spec.tolerance = 1e-3;
-  spec.sustained_width = 0.04 * (spec.hi - spec.lo);
-  return spec;
+  return {.lo = 400.0,
+          .hi = 650.0,
+          .scan_points = scan_points,
+          .tolerance = 1e-3,
+          .sustained_width = 0.04 * 250.0};
 }
 
 // Phase 2 carries the smooth background plus `bump`; phase 6 a spike that is

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "eigen/quadratic_form.hpp"
+
 namespace astromic::analyses {
 
 InVacuoModes in_vacuo_modes(const BladeMatrices& blade) {
@@ -43,8 +45,7 @@ std::array<double, 3> family_fractions(const BladeMatrices& blade, const Eigen::
   double total = 0.0;
   for (int k = 0; k < 3; ++k) {
     if (blade.family_mass[k].size() == 0) continue;
-    f[k] = std::max(
-        0.0, (q.adjoint() * blade.family_mass[k].cast<std::complex<double>>() * q)(0, 0).real());
+    f[k] = std::max(0.0, eigen::real_quadratic_form(q, blade.family_mass[k]));
     total += f[k];
   }
   if (total > 0) {
@@ -101,15 +102,14 @@ EigenSummary summarize(const CascadeEigenpair& pair, const CascadeProblem& probl
   s.blade_participation.resize(n_blades);
   double largest = 0.0;
   for (int b = 0; b < n_blades; ++b) {
-    const Eigen::VectorXcd q = pair.blade_coordinates.segment(b * n, n);
-    const double kinetic = std::max(
-        0.0, (q.adjoint() * problem.mass[b].cast<std::complex<double>>() * q)(0, 0).real());
+    const auto q = pair.blade_coordinates.segment(b * n, n);
+    const double kinetic = std::max(0.0, eigen::real_quadratic_form(q, problem.mass[b]));
     s.blade_participation[b] = std::sqrt(kinetic);
     largest = std::max(largest, s.blade_participation[b]);
     for (int k = 0; k < 3; ++k) {
       const auto& fm = blades[b].family_mass[k];
       if (fm.size() == 0) continue;
-      energy[k] += std::max(0.0, (q.adjoint() * fm.cast<std::complex<double>>() * q)(0, 0).real());
+      energy[k] += std::max(0.0, eigen::real_quadratic_form(q, fm));
     }
   }
   if (largest > 0) {

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "eigen/mode_tracking.hpp"
+#include "eigen/quadratic_form.hpp"
 #include "model/parallel.hpp"
 
 namespace astromic::model {
@@ -61,9 +62,9 @@ double structural_frequency(const CascadeEigenpair& pair, const AssembledCascade
   const Eigen::Index n = cascade.blades.front().mass.rows();
   double k = 0.0, m = 0.0;
   for (std::size_t s = 0; s < cascade.blades.size(); ++s) {
-    const Eigen::VectorXcd q = pair.blade_coordinates.segment(static_cast<Eigen::Index>(s) * n, n);
-    k += (q.adjoint() * cascade.blades[s].stiffness * q)(0, 0).real();
-    m += (q.adjoint() * cascade.blades[s].mass.cast<std::complex<double>>() * q)(0, 0).real();
+    const auto q = pair.blade_coordinates.segment(static_cast<Eigen::Index>(s) * n, n);
+    k += q.dot(cascade.blades[s].stiffness * q).real();
+    m += eigen::real_quadratic_form(q, cascade.blades[s].mass);
   }
   return m > 0.0 && k > 0.0 ? std::sqrt(k / m) : 0.0;
 }
@@ -204,11 +205,15 @@ struct Scan {
 };
 
 // Residual on a grid over [lo, hi] (dense near resonances, always through
-// `through`), followed from `reference` at the grid point nearest
-// `reference_omega`; every sign change refined with TOMS 748.
+// `through` and through `known`), followed from `known`: the sample at the
+// plain iteration's last aero frequency, whose solve is the iteration's own
+// last one (the same aero frequency at every strip), so it is reused, not
+// repeated. Every sign change is refined with TOMS 748, unless one of its
+// two samples is a fixed point to the tolerance already (mostly `known`
+// itself, the converged plain iteration).
 Scan scan_window(ModeAlongFrequency& track, const std::vector<int>& phase_list, double lo,
-                 double hi, double through, const CascadeEigenpair& reference,
-                 double reference_omega, const IterationSettings& settings) {
+                 double hi, double through, const ModeAlongFrequency::Sample& known,
+                 const IterationSettings& settings) {
   const BladeMatrices& blade = track.cascade.blades.front();
   const int blade_count = static_cast<int>(track.cascade.blades.size());
   std::vector<double> grid;
@@ -227,15 +232,17 @@ Scan scan_window(ModeAlongFrequency& track, const std::vector<int>& phase_list, 
                                    kFineStep, kCoarseStep);
     w = std::min(hi, w * (1.0 + step));
   }
-  if (through > lo && through < hi) {
-    grid.insert(std::upper_bound(grid.begin(), grid.end(), through), through);
+  for (double w : {through, known.omega}) {
+    const auto at = std::lower_bound(grid.begin(), grid.end(), w);
+    if (w > lo && w < hi && *at != w) grid.insert(at, w);
   }
   Scan scan;
   scan.samples.resize(grid.size());
   std::size_t start = 0;
   for (std::size_t i = 1; i < grid.size(); ++i)
-    if (std::abs(grid[i] - reference_omega) < std::abs(grid[start] - reference_omega)) start = i;
-  scan.samples[start] = track.at(grid[start], reference.blade_coordinates);
+    if (std::abs(grid[i] - known.omega) < std::abs(grid[start] - known.omega)) start = i;
+  scan.samples[start] =
+      grid[start] == known.omega ? known : track.at(grid[start], known.pair.blade_coordinates);
   for (std::size_t i = start + 1; i < grid.size(); ++i)
     scan.samples[i] = track.at(grid[i], scan.samples[i - 1].pair.blade_coordinates);
   for (std::size_t i = start; i-- > 0;)
@@ -249,7 +256,14 @@ Scan scan_window(ModeAlongFrequency& track, const std::vector<int>& phase_list, 
     if (a.residual != 0.0 && b.residual != 0.0 && (a.residual < 0.0) == (b.residual < 0.0))
       continue;
     ModeAlongFrequency::Sample best = std::abs(a.residual) <= std::abs(b.residual) ? a : b;
-    if (best.residual != 0.0) {
+    // A sample that is a fixed point to the tolerance already is the root of
+    // this bracket (and of the one before it, when both change sign there).
+    if (std::abs(best.residual) <= settings.tolerance * best.omega) {
+      if (!scan.roots.empty() && scan.roots.back().omega == best.omega) {
+        scan.brackets.emplace_back(i, static_cast<int>(scan.roots.size()) - 1);
+        continue;
+      }
+    } else {
       auto residual = [&](double w) {
         const auto s = track.at(w, a.pair.blade_coordinates);
         if (std::abs(s.residual) < std::abs(best.residual)) best = s;
@@ -321,15 +335,18 @@ IteratedMode iterate_one(const Study& study, const AssembledCascade& cascade,
     lo = std::min(wide_lo, omega_plain);
     hi = std::max(wide_hi, omega_plain);
   }
-  const CascadeEigenpair reference = mode.pair;
+  // The plain iteration's last solve, at omega_plain at every strip: the
+  // scan's first sample (frozen strips stay at omega_plain too).
+  const ModeAlongFrequency::Sample known{omega_plain,
+                                         mode_frequency_rad_s(mode.pair, omega0) - omega_plain,
+                                         mode.correlation, mode.pair};
 
   // Continuation from omega_s: the first fixed point met walking from
   // omega_s in the direction the residual pushes the frequency (where a
   // transient that starts at the structural frequency settles); widened
   // once to the failed-iteration window when it runs out of the window.
   for (int pass = 0; pass < 2; ++pass) {
-    const Scan scan =
-        scan_window(track, phase_list, lo, hi, omega_s, reference, omega_plain, settings);
+    const Scan scan = scan_window(track, phase_list, lo, hi, omega_s, known, settings);
     std::size_t is = 0;
     while (is + 1 < scan.samples.size() && scan.samples[is].omega < omega_s) ++is;
     const double r_s = scan.samples[is].residual;

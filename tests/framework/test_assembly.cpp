@@ -8,6 +8,7 @@
 
 #include "analyses/analysis.hpp"
 #include "analyses/cascade_modes.hpp"
+#include "eigen/quadratic_form.hpp"
 #include "loader/builtin_plugins.hpp"
 #include "model/strip_flow.hpp"
 #include "model/study.hpp"
@@ -231,6 +232,26 @@ double least_stable_mu(double reduced_velocity, double* frequency_ratio) {
   const auto& worst = r.modes[r.least_stable].summary;
   if (frequency_ratio) *frequency_ratio = worst.nu_bar;
   return worst.mu_bar;
+}
+
+// Re(q^H M q) from real products only, against the complex product written
+// out term by term, for a matrix that is not symmetric (the identity holds
+// whatever M's symmetry) and for a vector segment.
+TEST(QuadraticForm, RealPartWithoutAComplexCopyOfTheMatrix) {
+  Eigen::MatrixXd m(3, 3);
+  m << 2.0, -1.0, 0.5, 0.3, 4.0, -2.0, 1.5, 0.25, 3.0;
+  Eigen::VectorXcd q(5);
+  q << std::complex<double>(9.0, 9.0), std::complex<double>(1.0, -2.0),
+      std::complex<double>(0.5, 3.0), std::complex<double>(-1.5, 0.75),
+      std::complex<double>(-7.0, 7.0);
+  const Eigen::VectorXcd s = q.segment(1, 3);
+  std::complex<double> direct = 0.0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) direct += std::conj(s[i]) * m(i, j) * s[j];
+  EXPECT_NEAR(astromic::eigen::real_quadratic_form(q.segment(1, 3), m), direct.real(),
+              1e-13 * std::abs(direct));
+  EXPECT_NE(direct.imag(), 0.0) << "M not symmetric: q^H M q is not real";
+  EXPECT_THROW(astromic::eigen::real_quadratic_form(q, m), std::invalid_argument);
 }
 
 TEST(EndToEnd, HodgesPierceSectionFluttersAtTheClassicalSpeed) {

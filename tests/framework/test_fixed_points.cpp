@@ -7,6 +7,7 @@
 // 218.6 deg: mu_bar -0.0156).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -155,6 +156,33 @@ TEST(FixedPoints, TheModeWithoutANearbyFixedPointConvergesByContinuation) {
   const analyses::CascadeMode* p = mode_at_phase(plain, 16);
   ASSERT_TRUE(p);
   EXPECT_FALSE(p->converged) << "the plain iteration used to fail here";
+}
+
+// The scan reuses the plain iteration's last solve as its first sample and
+// takes a sample that is already a fixed point to the tolerance as its
+// bracket's root without refining it. So where the continuation keeps the
+// plain iteration's fixed point, that very frequency is among the reported
+// fixed points, and the residual there, solved afresh with every strip,
+// is within the tolerance (the reuse must not accept a non-root).
+TEST(FixedPoints, TheScanReusesThePlainFixedPointAndAcceptsOnlyRealRoots) {
+  const Study study = section_study(0.8);
+  const OperatingPoint op = *study.operating_point;
+  const auto settings = fig4_settings(true);
+  const auto r = analyses::cascade_modes(study, op, settings);
+  int kept = 0;
+  for (const auto& m : r.modes) {
+    if (!m.fixed_point_scan || !m.converged || !m.iteration_note.empty()) continue;
+    ++kept;
+    const auto& roots = m.fixed_point_frequencies_rad_s;
+    EXPECT_NE(std::find(roots.begin(), roots.end(), m.omega_aero_rad_s), roots.end())
+        << "IBPA " << m.summary.ibpa_deg << " deg: the plain fixed point " << m.omega_aero_rad_s
+        << " rad/s is not among the scan's";
+    const auto residual =
+        fixed_point_residuals(study, r.cascade, op, r.omega0_rad_s, m.pair, {m.omega_aero_rad_s});
+    EXPECT_LE(std::abs(residual[0]), settings.iteration.tolerance * m.omega_aero_rad_s)
+        << "IBPA " << m.summary.ibpa_deg << " deg";
+  }
+  EXPECT_GE(kept, 1) << "no scanned mode kept the plain iteration's fixed point";
 }
 
 }  // namespace

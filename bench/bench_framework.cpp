@@ -120,6 +120,49 @@ BENCHMARK(BM_BoundaryEvaluationMistunedOmega0SolveOnly)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 
+// One stability-map sample (stability_map.cpp's evaluate: one cascade_modes
+// call) at axial Mach 0.4 next to a boundary onset, where the tip strip is
+// supersonic and acoustic resonances are within reach of the critical
+// phases, so the exact stage scans for fixed points: tuned 382 rad/s
+// (onset 381.4), alternate mistuned 520 rad/s (onset 519.2). Counters: modes
+// iterated with the exact aerodynamics, their eigen-solves (scans included)
+// and how many of them were scanned.
+void map_sample(benchmark::State& state, const std::string& config, double speed) {
+  model::StudyOptions options;
+  options.scan_plugin_directories = false;
+  options.builtins = plugins::builtin_plugin_entries();
+  options.threads = 1;
+  const model::Study study =
+      model::load_study(std::string(ASTROMIC_SOURCE_DIR) + "/configs/nasa_fan/" + config, options,
+                        analyses::analysis_definitions());
+  OperatingPoint op = study.operating_point.value_or(OperatingPoint{});
+  op.axial_mach = 0.4;
+  const auto settings = analyses::read_mode_settings(study.analysis_parameters);
+  double modes = 0.0, solves = 0.0, scanned = 0.0;
+  for (auto _ : state) {
+    op.rotor_speed_rad_s = speed;
+    speed += 1e-6;  // a new flow: nothing comes from the aero cache
+    const auto r = analyses::cascade_modes(study, op, settings);
+    modes = static_cast<double>(r.modes.size());
+    solves = scanned = 0.0;
+    for (const auto& m : r.modes) {
+      solves += m.iterations;
+      scanned += m.fixed_point_scan ? 1.0 : 0.0;
+    }
+  }
+  state.counters["exact_modes"] = modes;
+  state.counters["exact_solves"] = solves;
+  state.counters["scanned"] = scanned;
+}
+void BM_MapSampleTunedNearOnset(benchmark::State& state) {
+  map_sample(state, "flutter_boundary_tuned.toml", 382.0);
+}
+BENCHMARK(BM_MapSampleTunedNearOnset)->Unit(benchmark::kMillisecond)->Iterations(10);
+void BM_MapSampleMistunedNearOnset(benchmark::State& state) {
+  map_sample(state, "flutter_boundary_alternate_mistuned.toml", 520.0);
+}
+BENCHMARK(BM_MapSampleMistunedNearOnset)->Unit(benchmark::kMillisecond)->Iterations(10);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -257,12 +257,18 @@ std::vector<model::IteratedMode> iterate_in_batches(
 //    plus twice the largest screening error seen, plus 2e-5 (the scatter the
 //    iteration tolerance leaves), reaches the least stable exact one. Only
 //    the exact modes are returned.
-std::vector<model::IteratedMode> iterate_least_stable(const model::Study& study,
-                                                      const OperatingPoint& op,
-                                                      const CascadeModesResult& result,
-                                                      const std::vector<CascadeEigenpair>& chosen,
-                                                      const std::vector<double>& start_mu,
-                                                      const CascadeModesSettings& settings) {
+//
+// `bound` (one entry per chosen mode) receives, for each mode not iterated
+// exactly, an upper bound of its mu_bar made of the same terms the stages
+// used to leave it out: a screened mode's screened mu_bar plus its margin,
+// twice the largest exact-minus-screened change and the floor; a mode never
+// screened, its mu_bar at omega0 (or its probe's) plus twice the largest
+// screening change, the largest margin of any screened mode, and the same
+// exact terms. NaN for the modes returned.
+std::vector<model::IteratedMode> iterate_least_stable(
+    const model::Study& study, const OperatingPoint& op, const CascadeModesResult& result,
+    const std::vector<CascadeEigenpair>& chosen, const std::vector<double>& start_mu,
+    const CascadeModesSettings& settings, std::vector<double>& bound) {
   constexpr std::size_t kFirstBatch = 4, kFirstExact = 2;
   constexpr double kScreeningTolerance = 1e-3, kExactFloor = 2e-5;
   // Within this many radians of a resonance the loads grow like the inverse
@@ -306,7 +312,12 @@ std::vector<model::IteratedMode> iterate_least_stable(const model::Study& study,
   struct Candidate {
     CascadeEigenpair start;
     double mu = 0.0, margin = 0.0;
+    std::size_t chosen = 0;
   };
+  // What the bounds of the modes left out start from: mu_bar at omega0, or
+  // the probe's where a mode was probed and not screened.
+  std::vector<double> unscreened_mu = start_mu;
+  double screen_shift = 0.0;
   std::vector<Candidate> candidates;
   // A mode whose screened iteration failed goes first, from its start at
   // omega0, with an infinite margin.
@@ -315,7 +326,7 @@ std::vector<model::IteratedMode> iterate_least_stable(const model::Study& study,
     for (std::size_t k = 0; k < done.size(); ++k) {
       const std::size_t i = chosen_index[k];
       if (!done[k].converged) {
-        candidates.push_back({chosen[i], 1e300, 1e300});
+        candidates.push_back({chosen[i], 1e300, 1e300, i});
         continue;
       }
       const double mu = summarize(done[k].pair, result.problem, result.cascade.blades).mu_bar;
@@ -324,7 +335,7 @@ std::vector<model::IteratedMode> iterate_least_stable(const model::Study& study,
       double step = std::abs(mu - start_mu[i]);  // no secant: the whole change
       if (std::abs(w_aero - omega0) > 1e-6 * omega0)
         step = std::abs((mu - start_mu[i]) * (w_mode - w_aero) / (w_aero - omega0));
-      candidates.push_back({done[k].pair, mu, 2.0 * step});
+      candidates.push_back({done[k].pair, mu, 2.0 * step, i});
     }
   };
   if (calm.size() >= kFirstBatch) {
@@ -351,6 +362,7 @@ std::vector<model::IteratedMode> iterate_least_stable(const model::Study& study,
       best = std::max(best, mu);
     }
     add_candidates(screened, screened_index);
+    screen_shift = calm_shift;
     const std::vector<std::vector<char>> live = subset(risky_strips, risky);
     const auto probed = model::iterate_frequencies(study, result.cascade, op, omega0,
                                                    subset(chosen, risky), screening, &live);
@@ -358,6 +370,9 @@ std::vector<model::IteratedMode> iterate_least_stable(const model::Study& study,
     std::vector<std::size_t> rescreen_index;
     for (std::size_t k = 0; k < probed.size(); ++k) {
       const bool failed = !probed[k].converged;
+      if (!failed)
+        unscreened_mu[risky[k]] =
+            summarize(probed[k].pair, result.problem, result.cascade.blades).mu_bar;
       if (failed || summarize(probed[k].pair, result.problem, result.cascade.blades).mu_bar +
                             2.0 * calm_shift >=
                         best) {
@@ -374,6 +389,11 @@ std::vector<model::IteratedMode> iterate_least_stable(const model::Study& study,
         iterate_in_batches(study, op, result, chosen, start_mu, risk, std::max(batch, kFirstBatch),
                            batch, 0.0, screening, index);
     add_candidates(screened, index);
+    for (std::size_t k = 0; k < screened.size(); ++k) {
+      if (!screened[k].converged || risk[index[k]] > 1e299) continue;
+      const double mu = summarize(screened[k].pair, result.problem, result.cascade.blades).mu_bar;
+      screen_shift = std::max(screen_shift, std::abs(mu - start_mu[index[k]]));
+    }
   }
   std::stable_sort(
       candidates.begin(), candidates.end(),
@@ -386,8 +406,33 @@ std::vector<model::IteratedMode> iterate_least_stable(const model::Study& study,
     margin.push_back(c.margin);
   }
   std::vector<std::size_t> exact_index;
-  return iterate_in_batches(study, op, result, starts, predicted, margin, kFirstExact, batch,
-                            kExactFloor, settings.iteration, exact_index);
+  // A phase subset was chosen from neighbours that have ranked its modes
+  // already: one exact mode first, the rest while they can still be least
+  // stable.
+  auto exact = iterate_in_batches(study, op, result, starts, predicted, margin,
+                                  settings.phases.empty() ? kFirstExact : 1, batch, kExactFloor,
+                                  settings.iteration, exact_index);
+  double exact_shift = 0.0, largest_margin = 0.0;
+  for (const Candidate& c : candidates)
+    if (c.margin < 1e299) largest_margin = std::max(largest_margin, c.margin);
+  std::vector<char> is_exact(chosen.size(), 0), is_candidate(chosen.size(), 0);
+  for (std::size_t k = 0; k < exact.size(); ++k) {
+    const Candidate& c = candidates[exact_index[k]];
+    is_exact[c.chosen] = 1;
+    if (!exact[k].converged || c.margin > 1e299) continue;
+    const double mu = summarize(exact[k].pair, result.problem, result.cascade.blades).mu_bar;
+    exact_shift = std::max(exact_shift, std::abs(mu - c.mu));
+  }
+  bound.assign(chosen.size(), std::nan(""));
+  const double exact_terms = 2.0 * exact_shift + kExactFloor;
+  for (const Candidate& c : candidates) {
+    is_candidate[c.chosen] = 1;
+    if (!is_exact[c.chosen]) bound[c.chosen] = c.mu + c.margin + exact_terms;
+  }
+  for (std::size_t i = 0; i < chosen.size(); ++i)
+    if (!is_exact[i] && !is_candidate[i])
+      bound[i] = unscreened_mu[i] + 2.0 * screen_shift + largest_margin + exact_terms;
+  return exact;
 }
 
 }  // namespace
@@ -404,12 +449,33 @@ CascadeModesResult cascade_modes(const model::Study& study, const OperatingPoint
   const model::Accuracy at_omega0 = settings.frequency_iteration && study.aero
                                         ? model::Accuracy::screening
                                         : model::Accuracy::exact;
+  // A phase subset (tuned or alternate symmetry): only the blocks holding
+  // those phases are built and solved; under alternate symmetry a block is
+  // r with r + N/2, so both are named.
+  const int blades = static_cast<int>(result.cascade.blades.size());
+  std::vector<int> phases;
+  if (!settings.phases.empty() && result.cascade.symmetry != MistuningSymmetry::general) {
+    for (int r : settings.phases) {
+      phases.push_back(r);
+      if (result.cascade.symmetry == MistuningSymmetry::alternate && blades % 2 == 0)
+        phases.push_back((r + blades / 2) % blades);
+    }
+    std::sort(phases.begin(), phases.end());
+    phases.erase(std::unique(phases.begin(), phases.end()), phases.end());
+  }
+  const bool subset = !phases.empty();
+  auto in_subset = [&](int r) {
+    return !subset || std::binary_search(phases.begin(), phases.end(), r);
+  };
   const std::vector<CascadeEigenpair> start =
       model::solve_cascade(study, result.cascade, op, result.omega0_rad_s, result.omega0_rad_s,
-                           &result.problem, nullptr, &result.strips, at_omega0);
+                           &result.problem, subset ? &phases : nullptr, &result.strips, at_omega0);
   std::vector<CascadeEigenpair> chosen;
   for (const auto& pair : start) {
     const EigenSummary s = summarize(pair, result.problem, result.cascade.blades);
+    // (A solver that does not split returns every phase, those outside the
+    // subset without their aerodynamics.)
+    if (!in_subset(s.ibpa_index)) continue;
     const auto& fam = settings.selection.families;
     if (std::find(fam.begin(), fam.end(), to_string(s.family)) == fam.end()) continue;
     if (s.nu_bar < settings.selection.min_frequency_ratio ||
@@ -417,6 +483,12 @@ CascadeModesResult cascade_modes(const model::Study& study, const OperatingPoint
       continue;
     }
     chosen.push_back(pair);
+  }
+  if (chosen.empty() && subset) {
+    // The subset's phases hold no mode of interest here: the caller (a
+    // stability-map sample) sees no least stable mode and decides.
+    result.phase_bound.assign(static_cast<std::size_t>(blades), -HUGE_VAL);
+    return result;
   }
   if (chosen.empty()) {
     // An empty result would read as "stable": refuse instead, saying where
@@ -452,8 +524,13 @@ CascadeModesResult cascade_modes(const model::Study& study, const OperatingPoint
   }
   // With least_stable_only = n, the modes go least stable (at omega0) first.
   std::vector<double> start_mu;
-  const bool least_only = settings.least_stable_only > 0 &&
-                          chosen.size() > static_cast<std::size_t>(settings.least_stable_only);
+  // (A phase subset goes through the screening stage even with few modes:
+  // iterating them exactly from omega0 costs more exact solves than
+  // screening first and finishing from the screened frequencies.)
+  const bool least_only =
+      settings.least_stable_only > 0 &&
+      (chosen.size() > static_cast<std::size_t>(settings.least_stable_only) ||
+       (subset && settings.frequency_iteration && study.aero && chosen.size() > 1));
   if (least_only) {
     std::vector<std::pair<double, std::size_t>> order;
     for (std::size_t i = 0; i < chosen.size(); ++i) {
@@ -467,13 +544,24 @@ CascadeModesResult cascade_modes(const model::Study& study, const OperatingPoint
     }
     chosen = std::move(sorted);
   }
+  // Per phase, the largest of the bounds of its modes (phase_bound).
+  result.phase_bound.assign(static_cast<std::size_t>(blades), -HUGE_VAL);
+  auto raise_bound = [&](int r, double value) {
+    auto& b = result.phase_bound[static_cast<std::size_t>(r)];
+    b = std::max(b, value);
+  };
   if (settings.frequency_iteration && study.aero) {
     std::vector<model::IteratedMode> iterated;
     if (!least_only) {
       iterated = model::iterate_frequencies(study, result.cascade, op, result.omega0_rad_s, chosen,
                                             settings.iteration);
     } else {
-      iterated = iterate_least_stable(study, op, result, chosen, start_mu, settings);
+      std::vector<double> bound;
+      iterated = iterate_least_stable(study, op, result, chosen, start_mu, settings, bound);
+      for (std::size_t i = 0; i < chosen.size(); ++i)
+        if (!std::isnan(bound[i]))
+          raise_bound(summarize(chosen[i], result.problem, result.cascade.blades).ibpa_index,
+                      bound[i]);
     }
     std::string failures;
     for (const auto& m : iterated) {
@@ -505,7 +593,14 @@ CascadeModesResult cascade_modes(const model::Study& study, const OperatingPoint
                              " iterations) for:" + failures);
     }
   } else {
-    if (least_only) chosen.resize(static_cast<std::size_t>(settings.least_stable_only));
+    // Without iteration a mode's mu_bar at omega0 is its value: those left
+    // out by least_stable_only bound their phases exactly.
+    for (std::size_t i = least_only ? static_cast<std::size_t>(settings.least_stable_only) : 0;
+         least_only && i < chosen.size(); ++i)
+      raise_bound(summarize(chosen[i], result.problem, result.cascade.blades).ibpa_index,
+                  start_mu[i]);
+    if (least_only)
+      chosen.resize(std::min(chosen.size(), static_cast<std::size_t>(settings.least_stable_only)));
     for (const auto& pair : chosen) {
       CascadeMode mode;
       mode.summary = summarize(pair, result.problem, result.cascade.blades);
@@ -520,6 +615,15 @@ CascadeModesResult cascade_modes(const model::Study& study, const OperatingPoint
                 return a.summary.ibpa_index < b.summary.ibpa_index;
               return a.summary.nu_bar < b.summary.nu_bar;
             });
+  for (const CascadeMode& m : result.modes)
+    raise_bound(m.summary.ibpa_index, m.converged ? m.summary.mu_bar : HUGE_VAL);
+  if (result.cascade.symmetry == MistuningSymmetry::alternate && blades % 2 == 0) {
+    for (int r = 0; r < blades / 2; ++r) {
+      auto& b = result.phase_bound;
+      const auto u = static_cast<std::size_t>(r), v = static_cast<std::size_t>(r + blades / 2);
+      b[u] = b[v] = std::max(b[u], b[v]);
+    }
+  }
   double worst = -1e300;
   for (std::size_t i = 0; i < result.modes.size(); ++i) {
     if (result.modes[i].converged && result.modes[i].summary.mu_bar > worst) {

@@ -35,6 +35,12 @@ struct CascadeModesSettings {
   /// (ConvergenceError); true: it is kept, flagged converged = false, and left
   /// out of every derived number (least stable mode, comparisons).
   bool report_unconverged = false;
+  /// Non-empty: only the modes living on these travelling-wave phases are
+  /// solved and iterated (tuned: the phases themselves; alternate: their
+  /// blocks r, r + N/2). Ignored under general mistuning, where every mode
+  /// spans all phases. What a phase-selective stability-map sample solves
+  /// (docs/theory/flutter-boundary.md).
+  std::vector<int> phases;
 };
 
 struct CascadeMode {
@@ -63,6 +69,12 @@ struct CascadeModesResult {
   int least_stable = -1;
   /// One line per mode that did not converge (report_unconverged only).
   std::string unconverged;
+  /// Per phase index r (size N): an upper bound of mu_bar over the modes of
+  /// interest living on r (alternate: on the block r, r + N/2, the same
+  /// value at both). The exact mu_bar of an iterated mode; for a mode that
+  /// least_stable_only left out, the bound that ruled it out; +inf for a
+  /// mode that did not converge; -inf where no mode of interest was solved.
+  std::vector<double> phase_bound;
 };
 
 /// Reads the settings from an analysis section (keys: reference_frequency_rad_s,

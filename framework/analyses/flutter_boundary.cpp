@@ -151,6 +151,7 @@ void run_boundary(AnalysisRun& run) {
   base.mu_floor = p.get_real("mu_bar_floor");
   base.max_evaluations = static_cast<int>(p.get_int("max_evaluations"));
   base.tracked_modes = static_cast<int>(p.get_int("vg_modes"));
+  base.selective_samples = p.get_bool("selective_samples");
 
   std::atomic<long> lines_done{0};
   // One line per work unit (threads, MPI ranks), in a fixed order; every
@@ -621,6 +622,16 @@ AnalysisEntry flutter_boundary_analysis() {
        100.0,
        {},
        "least stable modes per sample written to vg.csv and the V-g / V-f plots"},
+      {"selective_samples",
+       ParameterType::boolean,
+       "",
+       ParameterValue{true},
+       {},
+       {},
+       {},
+       "a map sample between two solved ones solves only the phases that can hold the least "
+       "stable mode there (tuned: single phases, alternate: pairs r, r + N/2; general mistuning: "
+       "all); false: every sample solves every phase (docs/theory/flutter-boundary.md)"},
       {"design_point",
        ParameterType::real_array,
        "",

@@ -20,10 +20,17 @@ using namespace map_detail;
 namespace {
 
 MapSample evaluate(const model::Study& study, const LineSpec& spec, double x,
-                   const CascadeModesSettings& settings) {
+                   const CascadeModesSettings& all_phases, const std::vector<int>& phases) {
+  CascadeModesSettings settings = all_phases;
+  settings.phases = phases;
   const CascadeModesResult r = cascade_modes(study, point_at(study, spec, x), settings);
+  // No mode of interest on the phases selected (a mode left the frequency
+  // window there): the whole cascade decides.
+  if (!phases.empty() && r.modes.empty()) return evaluate(study, spec, x, all_phases, {});
   MapSample s;
   s.x = x;
+  s.phases = phases;
+  s.phase_bound = r.phase_bound;
   double worst_unconverged = -1e300;
   for (const auto& m : r.modes)
     if (!m.converged) worst_unconverged = std::max(worst_unconverged, m.summary.mu_bar);
@@ -89,8 +96,11 @@ LineMap map_line(const model::Study& study, const LineSpec& spec,
   LineMap map;
   map.fixed = spec.fixed;
   std::map<double, MapSample> samples;
+  const PhaseEvaluator evaluate_phases = [&](double x, const std::vector<int>& phases) {
+    return evaluate(study, spec, x, settings, phases);
+  };
   const std::function<MapSample(double)> evaluate_at = [&](double x) {
-    return evaluate(study, spec, x, settings);
+    return evaluate_phases(x, {});
   };
   auto sample = [&](double x) -> const MapSample& {
     return sample_once(samples, map.evaluations, spec, x, evaluate_at);
@@ -215,17 +225,194 @@ LineMap map_line(const model::Study& study, const LineSpec& spec,
   breakpoints.insert(breakpoints.end(), resonances.begin(), resonances.end());
   std::stable_sort(breakpoints.begin(), breakpoints.end(),
                    [](const Breakpoint& a, const Breakpoint& b) { return a.x < b.x; });
+  // The phase selection sees every resonance that can make a spike wider
+  // than the tolerance (a strip with a tenth of the largest share, as
+  // above), of any phase, kept or not, each within 2 % of the range of where
+  // it was placed (the reach within which a kept one is moved above: the
+  // placement uses one aeroelastic/in-vacuo frequency ratio for every
+  // phase).
+  PhaseSelection selection;
+  const MistuningSymmetry symmetry = model::assemble_cascade(study, mid_op).symmetry;
+  selection.enabled = spec.selective_samples && symmetry != MistuningSymmetry::general &&
+                      !(symmetry == MistuningSymmetry::alternate && blades % 2 != 0);
+  selection.paired = symmetry == MistuningSymmetry::alternate;
+  for (const Breakpoint& b : all_resonances)
+    if (share[static_cast<std::size_t>(b.strip)] >= 0.1 * top_share)
+      selection.resonances.push_back(b);
+  selection.resonances.insert(selection.resonances.end(), resonances.begin(), resonances.end());
+  selection.resonance_reach = 0.02 * std::abs(spec.hi - spec.lo);
   const int used = map.evaluations;
-  return map_samples(spec, breakpoints, blades, evaluate_at, std::move(samples), used);
+  return map_samples(spec, breakpoints, blades, evaluate_phases, std::move(samples), used,
+                     selection);
+}
+
+std::vector<int> select_phases(double x, const MapSample& a, const MapSample& b,
+                               const MapSample* before_a, const MapSample* after_b, int blades,
+                               const PhaseSelection& selection,
+                               const std::function<bool(double, double)>& breaks_between,
+                               std::vector<double>& bound_out, std::vector<double>& allowance_out) {
+  const auto n = static_cast<std::size_t>(blades);
+  bound_out.assign(n, std::nan(""));
+  allowance_out.assign(n, 0.0);
+  if (!selection.enabled || a.phase_bound.size() != n || b.phase_bound.size() != n ||
+      !(a.x < x && x < b.x) || breaks_between(a.x, b.x))
+    return {};
+  const int block_count = selection.paired && blades % 2 == 0 ? blades / 2 : blades;
+  const double h = b.x - a.x, t = (x - a.x) / h;
+  // (The lower end: the a-posteriori check compares with what is solved at
+  // x, and a guess above it only costs a second solve.)
+  const double least_stable_guess = std::min(a.mu_bar, b.mu_bar);
+  std::vector<int> solve;
+  for (int q = 0; q < block_count; ++q) {
+    std::vector<int> block = {q};
+    if (block_count != blades) block.push_back(q + blades / 2);
+    const auto u = static_cast<std::size_t>(q);
+    const double ya = a.phase_bound[u], yb = b.phase_bound[u];
+    bool take = false;
+    double bound = -HUGE_VAL;
+    if (ya == -HUGE_VAL && yb == -HUGE_VAL) {
+      // No mode of interest on q at either side.
+    } else if (!std::isfinite(ya) || !std::isfinite(yb)) {
+      take = true;  // unconverged, or a mode entering or leaving the window
+    } else {
+      // A resonance of q within reach of [a, b]: q's mu_bar is not smooth
+      // there, but a spike lifts it by less than kResonanceAllowance (1e-3 to
+      // 2e-3 on the paper's rotors, the map's kSpikeReach): its bound
+      // carries that allowance on top of the smooth one.
+      bool resonant = false;
+      for (const Breakpoint& bp : selection.resonances)
+        resonant =
+            resonant ||
+            (std::find(block.begin(), block.end(), bp.phase_index) != block.end() &&
+             bp.x >= a.x - selection.resonance_reach && bp.x <= b.x + selection.resonance_reach);
+      // |mu_q''| from the triples of q's bounds beside [a, b] (no jump in
+      // them); the bump of a function with |f''| <= c over the line through
+      // its end values is at most c (x - a)(b - x) / 2.
+      double c = -1.0;
+      auto triple = [&](const MapSample* p0, const MapSample& p1, const MapSample& p2) {
+        if (!p0 || p0->phase_bound.size() != n || breaks_between(p0->x, p2.x)) return;
+        const double y0 = p0->phase_bound[u], y1 = p1.phase_bound[u], y2 = p2.phase_bound[u];
+        if (!std::isfinite(y0)) return;
+        const double h1 = p1.x - p0->x, h2 = p2.x - p1.x;
+        c = std::max(c, std::abs(2.0 * ((y2 - y1) / h2 - (y1 - y0) / h1) / (h1 + h2)));
+      };
+      triple(before_a, a, b);
+      if (after_b) {
+        // (a, b, after_b) written as a triple ending at after_b.
+        if (after_b->phase_bound.size() == n && !breaks_between(a.x, after_b->x) &&
+            std::isfinite(after_b->phase_bound[u])) {
+          const double y0 = ya, y1 = yb, y2 = after_b->phase_bound[u];
+          const double h1 = h, h2 = after_b->x - b.x;
+          c = std::max(c, std::abs(2.0 * ((y2 - y1) / h2 - (y1 - y0) / h1) / (h1 + h2)));
+        }
+      }
+      // No triple beside [a, b] within one smooth segment: the curvature is
+      // not known, and the bound carries kResonanceAllowance instead.
+      bound = (1.0 - t) * ya + t * yb + (c >= 0.0 ? 0.5 * c * (x - a.x) * (b.x - x) : 0.0);
+      const double allowance =
+          (resonant ? kResonanceAllowance : 0.0) + (c < 0.0 ? kResonanceAllowance : 0.0);
+      for (int r : block) allowance_out[static_cast<std::size_t>(r)] = allowance;
+      take = bound + allowance + kSelectionSafety >= least_stable_guess;
+    }
+    for (int r : block) {
+      if (take)
+        solve.push_back(r);
+      else
+        bound_out[static_cast<std::size_t>(r)] = bound;
+    }
+  }
+  std::sort(solve.begin(), solve.end());
+  if (solve.size() == n) return {};
+  return solve;
 }
 
 LineMap map_samples(const LineSpec& spec, const std::vector<Breakpoint>& breakpoints, int blades,
-                    const std::function<MapSample(double)>& evaluate_at,
+                    const std::function<MapSample(double)>& evaluate,
                     std::map<double, MapSample> samples, int evaluations) {
+  return map_samples(
+      spec, breakpoints, blades, [&](double x, const std::vector<int>&) { return evaluate(x); },
+      std::move(samples), evaluations, PhaseSelection{});
+}
+
+LineMap map_samples(const LineSpec& spec, const std::vector<Breakpoint>& breakpoints, int blades,
+                    const PhaseEvaluator& evaluate_phases, std::map<double, MapSample> samples,
+                    int evaluations, const PhaseSelection& selection) {
   LineMap map;
   map.fixed = spec.fixed;
   map.breakpoints = breakpoints;
   map.evaluations = evaluations;
+  // Where every phase's mu_bar may jump (a strip reaching chordwise Mach 1):
+  // no selection reaches across one.
+  std::vector<double> jumps;
+  for (const auto& b : breakpoints)
+    if (b.kind == Breakpoint::Kind::transonic && b.mach_limit == 1.0) jumps.push_back(b.x);
+  const std::function<bool(double, double)> breaks_between = [&](double lo, double hi) {
+    return std::any_of(jumps.begin(), jumps.end(), [&](double c) { return c > lo && c < hi; });
+  };
+  // The scan and the jump pairs are solved in full: they are what every
+  // selection starts from.
+  bool selecting = false;
+  const std::function<MapSample(double)> evaluate_at = [&](double x) -> MapSample {
+    const std::size_t n = static_cast<std::size_t>(blades);
+    const auto above = samples.upper_bound(x);
+    if (!selecting || !spec.selective_samples || !selection.enabled || above == samples.end() ||
+        above == samples.begin())
+      return evaluate_phases(x, {});
+    const auto below = std::prev(above);
+    // The curvature triples reach at least the bracket's width beyond it,
+    // so the scatter of the bounds (a few 1e-5) divided by a short step does
+    // not pose as curvature.
+    const double h = above->first - below->first;
+    const MapSample* before_a = nullptr;
+    for (auto it = below; it != samples.begin();) {
+      --it;
+      if (it->first <= below->first - h) {
+        before_a = &it->second;
+        break;
+      }
+    }
+    const MapSample* after_b = nullptr;
+    for (auto it = std::next(above); it != samples.end(); ++it) {
+      if (it->first >= above->first + h) {
+        after_b = &it->second;
+        break;
+      }
+    }
+    std::vector<double> bound, allowance;
+    std::vector<int> phases = select_phases(x, below->second, above->second, before_a, after_b,
+                                            blades, selection, breaks_between, bound, allowance);
+    while (!phases.empty()) {
+      MapSample s = evaluate_phases(x, phases);
+      if (s.phases.empty() || s.phase_bound.size() != n) return s;  // solved in full
+      // A posteriori: every phase left out must stay kSelectionSafety below
+      // the least stable mu_bar solved here (which is at most the true one);
+      // the phases that do not are added and the sample solved again.
+      std::vector<int> more;
+      double highest_left_out = -HUGE_VAL;
+      for (std::size_t r = 0; r < n; ++r) {
+        if (std::binary_search(phases.begin(), phases.end(), static_cast<int>(r))) continue;
+        const double reach = bound[r] + allowance[r];
+        if (!(reach + kSelectionSafety < s.mu_bar)) more.push_back(static_cast<int>(r));
+        highest_left_out = std::max(highest_left_out, reach);
+      }
+      if (more.empty()) {
+        for (std::size_t r = 0; r < n; ++r)
+          if (!std::binary_search(phases.begin(), phases.end(), static_cast<int>(r)))
+            s.phase_bound[r] = bound[r];
+        // V-g honesty: only the modes whose rank is certain (above every
+        // bound left out) are kept as the least stable ones.
+        while (!s.least_stable.empty() &&
+               !(s.least_stable.back().summary.mu_bar > highest_left_out))
+          s.least_stable.pop_back();
+        return s;
+      }
+      phases.insert(phases.end(), more.begin(), more.end());
+      std::sort(phases.begin(), phases.end());
+      phases.erase(std::unique(phases.begin(), phases.end()), phases.end());
+      if (phases.size() == n) break;
+    }
+    return evaluate_phases(x, {});
+  };
   auto sample = [&](double x) -> const MapSample& {
     return sample_once(samples, map.evaluations, spec, x, evaluate_at);
   };
@@ -249,15 +436,22 @@ LineMap map_samples(const LineSpec& spec, const std::vector<Breakpoint>& breakpo
     }
   }
   std::sort(cuts.begin(), cuts.end());
-  for (double c : paired)
-    for (double x : {c - side(c), c + side(c)})
-      if (x >= spec.lo && x <= spec.hi) sample(x);
+  // (The same samples in any order: the jump pairs and the scan first, in
+  // full; then the resonance pairs, which may be selective.)
+  for (double c : jumps)
+    if (c > spec.lo && c < spec.hi)
+      for (double x : {c - side(c), c + side(c)})
+        if (x >= spec.lo && x <= spec.hi) sample(x);
   for (int i = 0; i < spec.scan_points; ++i) {
     const double x = spec.lo + (spec.hi - spec.lo) * i / (spec.scan_points - 1);
     bool near_cut = false;
     for (double c : paired) near_cut = near_cut || std::abs(x - c) < side(c);
     if (!near_cut) sample(x);
   }
+  selecting = true;
+  for (double c : paired)
+    for (double x : {c - side(c), c + side(c)})
+      if (x >= spec.lo && x <= spec.hi) sample(x);
   auto segment_of = [&](double x) {
     return static_cast<int>(std::lower_bound(cuts.begin(), cuts.end(), x) - cuts.begin());
   };

@@ -26,6 +26,9 @@ struct LineSpec {
   double mu_floor = 2e-5;        ///< |mu_bar| below this is not a certain sign
   int max_evaluations = 400;
   int tracked_modes = 3;  ///< least stable modes kept per sample (V-g / V-f)
+  /// Samples between two solved ones solve only the phases that can hold
+  /// the least stable mode there (docs/theory/flutter-boundary.md).
+  bool selective_samples = true;
 };
 
 /// Where mu_bar is not smooth along the line, known before any eigen-solve.
@@ -50,6 +53,15 @@ struct MapSample {
   std::vector<double> strip_span;
   bool unconverged = false;  ///< a mode did not converge and may be the least stable
   std::string unconverged_note;
+  /// Phases solved here, ascending (alternate: both of each block); empty:
+  /// all (a full sample).
+  std::vector<int> phases;
+  /// Per phase index: an upper bound of mu_bar over its modes of interest
+  /// (CascadeModesResult::phase_bound); for a phase not solved here, the
+  /// smooth bound the selection left it out with (without the allowance for
+  /// a resonance within reach, which the next selection adds again where it
+  /// applies). Empty: not known (no selection next to this sample).
+  std::vector<double> phase_bound;
 };
 
 struct UnstableInterval {
@@ -83,14 +95,57 @@ struct LineMap {
 LineMap map_line(const model::Study& study, const LineSpec& spec,
                  const CascadeModesSettings& settings);
 
+/// The sample at x with only `phases` solved (empty: all phases).
+using PhaseEvaluator = std::function<MapSample(double x, const std::vector<int>& phases)>;
+
+/// What the phase selection of a map's samples needs besides the samples.
+struct PhaseSelection {
+  bool enabled = false;
+  /// Alternate mistuning: phases r and r + N/2 form one block, selected
+  /// together. (General mistuning: no selection, enabled = false.)
+  bool paired = false;
+  /// Every acoustic resonance on the line, of any strip and phase (not only
+  /// the breakpoints kept), and how far (units of x) its placement may be
+  /// off: a phase with one within reach of [a, b] is always solved.
+  std::vector<Breakpoint> resonances;
+  double resonance_reach = 0.0;
+};
+
 /// Steps after the breakpoints, for any mu_bar(x): the initial samples
 /// (scan and breakpoint pairs, besides those in `samples`), the refinement
 /// and the intervals. `evaluate` gives the sample at x; `blades` pairs phase
-/// r with r + N/2 for mistuned modes. map_line uses it with the cascade;
+/// r with r + N/2 for mistuned modes. With `selection` enabled (and
+/// spec.selective_samples), a sample between two with phase bounds solves
+/// only the phases selected from them. map_line uses it with the cascade;
 /// tests use it with closed-form functions.
+LineMap map_samples(const LineSpec& spec, const std::vector<Breakpoint>& breakpoints, int blades,
+                    const PhaseEvaluator& evaluate, std::map<double, MapSample> samples = {},
+                    int evaluations = 0, const PhaseSelection& selection = {});
+/// The same with every sample solved in full.
 LineMap map_samples(const LineSpec& spec, const std::vector<Breakpoint>& breakpoints, int blades,
                     const std::function<MapSample(double)>& evaluate,
                     std::map<double, MapSample> samples = {}, int evaluations = 0);
+
+/// The phases a sample at x between the solved samples a < x < b must solve
+/// (ascending; empty: all) and, for every phase left out, in `bound_out`
+/// (size N) its smooth bound: the line through its bounds at a and b plus
+/// its curvature term, and in `allowance_out` what a resonance within reach
+/// may add to it (docs/theory/flutter-boundary.md). `before_a` / `after_b`
+/// (may be null) give the curvature; `breaks_between` says a jump of every
+/// phase lies between two x. Exposed for tests.
+std::vector<int> select_phases(double x, const MapSample& a, const MapSample& b,
+                               const MapSample* before_a, const MapSample* after_b, int blades,
+                               const PhaseSelection& selection,
+                               const std::function<bool(double, double)>& breaks_between,
+                               std::vector<double>& bound_out, std::vector<double>& allowance_out);
+
+/// The margin every phase left out keeps, by its bound, below the least
+/// stable mu_bar solved (docs/theory/flutter-boundary.md).
+inline constexpr double kSelectionSafety = 5e-4;
+/// What a spike lifts a phase by next to one of its resonances (1e-3 to
+/// 2e-3 on the paper's rotors): added to the bound of a phase with a
+/// resonance within reach.
+inline constexpr double kResonanceAllowance = 3e-3;
 
 /// A line map as bytes and back (model::ByteWriter): what a work unit of
 /// the distributed boundary returns. Eigenvectors are left out (nothing

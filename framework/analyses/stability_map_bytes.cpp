@@ -66,6 +66,9 @@ std::string encode_line_map(const LineMap& map) {
     w.integer(static_cast<std::int64_t>(s.strip_models.size()));
     for (const std::string& t : s.strip_models) w.text(t);
     w.reals(s.strip_span).integer(s.unconverged ? 1 : 0).text(s.unconverged_note);
+    w.integer(static_cast<std::int64_t>(s.phases.size()));
+    for (int r : s.phases) w.integer(r);
+    w.reals(s.phase_bound);
   }
   w.integer(static_cast<std::int64_t>(map.intervals.size()));
   for (const UnstableInterval& iv : map.intervals) {
@@ -110,6 +113,9 @@ LineMap decode_line_map(const std::string& bytes) {
     s.strip_span = r.reals();
     s.unconverged = r.integer() != 0;
     s.unconverged_note = r.text();
+    s.phases.resize(static_cast<std::size_t>(r.integer()));
+    for (int& p : s.phases) p = static_cast<int>(r.integer());
+    s.phase_bound = r.reals();
   }
   map.intervals.resize(static_cast<std::size_t>(r.integer()));
   for (UnstableInterval& iv : map.intervals) {

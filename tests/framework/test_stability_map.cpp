@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <set>
 
 #include "analyses/analysis.hpp"
 #include "analyses/stability_map.hpp"
@@ -243,6 +244,234 @@ TEST(StabilityMap, UnconvergedBoundaryIsAnErrorOrFlagged) {
   EXPECT_EQ(csv.find(",true"), std::string::npos) << csv;  // no unflagged boundary point
   EXPECT_NE(json.find("\"converged\": false"), std::string::npos);
   EXPECT_EQ(json.find("\"converged\": true"), std::string::npos);
+}
+
+}  // namespace
+
+// Phase-selective samples (LineSpec::selective_samples, analyses::
+// select_phases): a sample between two solved ones solves only the phases
+// that can hold the least stable mode there.
+namespace {
+
+using analyses::PhaseSelection;
+
+// Eight phases with closed-form mu_bar(x) on [400, 650]. Phase 0 sits at
+// -1e-5 (inside the sample error, so the map bisects there to the
+// tolerance) over [540, 570], falls off below it and has a smooth onset at
+// 570.1. Phase 3 runs 3e-4 below phase 0 and rises in a bump of 3.5e-4
+// about 556: it overtakes phase 0 where the map's samples are 0.5 apart and
+// is unstable over about 2 units, a feature only phase 3 holds. Its bounds
+// beside the bump, with the curvature their triples show, stay below phase
+// 0 there: only the safety (5e-4) keeps it in. Phase 5 has a resonance
+// spike at 470 from 2.5e-3 below phase 0 (the resonance allowance, 3e-3,
+// keeps it in). Phase 6 runs 6e-3 below phase 0 with a hump of 1e-3 that
+// never comes near; the others lie 1e-2 or more below.
+constexpr int kPhases = 8;
+
+double phase_mu(int r, double x) {
+  const double base = -1e-5 - 2e-5 * std::max(0.0, 540.0 - x) + 1e-4 * std::max(0.0, x - 570.0);
+  switch (r) {
+    case 0:
+      return base;
+    case 3:
+      return base - 3e-4 + 3.5e-4 * std::exp(-std::pow((x - 556.0) / 3.0, 2));
+    case 5:
+      return base - 2.5e-3 + 5e-3 * std::max(0.0, 1.0 - std::abs(x - kResonance) / 0.6);
+    case 6:
+      return base - 6e-3 + 1e-3 * std::exp(-std::pow((x - 600.0) / 20.0, 2));
+    default:
+      return base - 1e-2 - 1e-3 * r;
+  }
+}
+
+MapSample phase_sample(double x, const std::vector<int>& phases) {
+  MapSample s;
+  s.x = x;
+  s.phases = phases;
+  s.phase_bound.assign(kPhases, -HUGE_VAL);
+  std::vector<analyses::CascadeMode> modes;
+  for (int r = 0; r < kPhases; ++r) {
+    if (!phases.empty() && std::find(phases.begin(), phases.end(), r) == phases.end()) continue;
+    analyses::CascadeMode m;
+    m.summary.mu_bar = phase_mu(r, x);
+    m.summary.ibpa_index = r;
+    s.phase_bound[static_cast<std::size_t>(r)] = m.summary.mu_bar;
+    modes.push_back(m);
+  }
+  std::sort(modes.begin(), modes.end(),
+            [](const auto& a, const auto& b) { return a.summary.mu_bar > b.summary.mu_bar; });
+  s.critical = modes.front();
+  s.mu_bar = s.critical.summary.mu_bar;
+  modes.resize(std::min<std::size_t>(modes.size(), 3));
+  s.least_stable = modes;
+  s.strip_models = {"m"};
+  s.strip_span = {1.0};
+  return s;
+}
+
+double true_envelope(double x) {
+  double best = -1e300;
+  for (int r = 0; r < kPhases; ++r) best = std::max(best, phase_mu(r, x));
+  return best;
+}
+
+TEST(StabilityMapSelective, APhaseThatOvertakesBetweenSamplesIsSolved) {
+  Breakpoint spike;
+  spike.kind = Breakpoint::Kind::resonance;
+  spike.x = kResonance;
+  spike.phase_index = 5;
+  PhaseSelection selection;
+  selection.enabled = true;
+  selection.resonances = {spike};
+  selection.resonance_reach = 5.0;
+  for (int scan : {6, 20}) {
+    LineSpec spec = line(scan);
+    int calls = 0, selective = 0;
+    std::size_t phases_solved = 0;
+    const analyses::PhaseEvaluator counted = [&](double x, const std::vector<int>& phases) {
+      ++calls;
+      if (!phases.empty()) ++selective;
+      phases_solved += phases.empty() ? kPhases : phases.size();
+      return phase_sample(x, phases);
+    };
+    const LineMap chosen = analyses::map_samples(spec, {spike}, kPhases, counted, {}, 0, selection);
+    spec.selective_samples = false;
+    const LineMap full =
+        analyses::map_samples(spec, {spike}, kPhases, phase_sample, {}, 0, selection);
+    // Every sample, selective or not, has the true least stable mu_bar: no
+    // selection dropped the phase that is least stable there (phase 3 near
+    // 556, phase 5 at the spike).
+    std::set<int> critical_selective;
+    for (const MapSample& s : chosen.samples) {
+      EXPECT_EQ(s.mu_bar, true_envelope(s.x)) << "scan " << scan << ", x " << s.x;
+      if (!s.phases.empty()) critical_selective.insert(s.critical.summary.ibpa_index);
+    }
+    EXPECT_TRUE(critical_selective.count(3)) << "scan " << scan;
+    EXPECT_TRUE(critical_selective.count(5)) << "scan " << scan;
+    // So the map is the map of the full samples.
+    ASSERT_EQ(chosen.intervals.size(), full.intervals.size()) << "scan " << scan;
+    for (std::size_t i = 0; i < full.intervals.size(); ++i) {
+      EXPECT_EQ(chosen.intervals[i].start, full.intervals[i].start);
+      EXPECT_EQ(chosen.intervals[i].end, full.intervals[i].end);
+      EXPECT_EQ(chosen.intervals[i].kind, full.intervals[i].kind);
+    }
+    // Phase 3's hump is found: an interval starting at its root (bisected
+    // here on phase 3 alone).
+    double lo = 550.0, hi = 556.0;
+    while (hi - lo > 1e-9) (phase_mu(3, 0.5 * (lo + hi)) > 0.0 ? hi : lo) = 0.5 * (lo + hi);
+    bool phase_3_root = false;
+    for (const auto& iv : chosen.intervals)
+      phase_3_root = phase_3_root ||
+                     (iv.start_mode.summary.ibpa_index == 3 && std::abs(iv.start - hi) < 1e-3 * hi);
+    EXPECT_TRUE(phase_3_root) << "scan " << scan;
+    // And the selection did select: the refinement samples solved fewer
+    // than half the phases on average.
+    EXPECT_GT(selective, 10) << "scan " << scan;
+    EXPECT_LT(phases_solved - static_cast<std::size_t>(calls - selective) * kPhases,
+              static_cast<std::size_t>(selective) * kPhases / 2)
+        << "scan " << scan;
+  }
+}
+
+TEST(StabilityMapSelective, SelectionRuleKeepsWhatCanReachTheLeastStable) {
+  // Two samples 10 apart, phase 0 least stable at both; phase 1 2e-4 below
+  // (within the safety): solved; phase 2 2e-3 below: left out with the line
+  // through its bounds; phase 3 2e-3 below but with a resonance between:
+  // solved (the allowance); phase 4 no mode of interest on either side.
+  auto sample = [](double x, std::vector<double> bounds) {
+    MapSample s;
+    s.x = x;
+    s.mu_bar = bounds[0];
+    s.phase_bound = std::move(bounds);
+    return s;
+  };
+  const MapSample a = sample(500.0, {-1e-3, -1.2e-3, -3e-3, -3e-3, -HUGE_VAL});
+  const MapSample b = sample(510.0, {-2e-3, -2.2e-3, -4e-3, -4e-3, -HUGE_VAL});
+  Breakpoint r;
+  r.kind = Breakpoint::Kind::resonance;
+  r.x = 505.0;
+  r.phase_index = 3;
+  PhaseSelection selection;
+  selection.enabled = true;
+  selection.resonances = {r};
+  const auto never = [](double, double) { return false; };
+  std::vector<double> bound, allowance;
+  // Without a triple the curvature is unknown and every bound carries the
+  // allowance: with 5e-3 below, phase 2 still stays out.
+  MapSample far_below = a;
+  far_below.phase_bound[2] = -9e-3;
+  MapSample far_below_b = b;
+  far_below_b.phase_bound[2] = -1e-2;
+  auto phases = analyses::select_phases(505.0, far_below, far_below_b, nullptr, nullptr, 5,
+                                        selection, never, bound, allowance);
+  EXPECT_EQ(phases, (std::vector<int>{0, 1, 3}));
+  EXPECT_NEAR(bound[2], -9.5e-3, 1e-12);
+  EXPECT_EQ(bound[4], -HUGE_VAL);
+  // With triples on both sides (straight lines: no curvature), phase 2 at
+  // 2e-3 below stays out and phase 3, as far below, is solved.
+  const MapSample before = sample(490.0, {0.0, -2e-4, -2e-3, -2e-3, -HUGE_VAL});
+  const MapSample after = sample(520.0, {-3e-3, -3.2e-3, -5e-3, -5e-3, -HUGE_VAL});
+  phases =
+      analyses::select_phases(505.0, a, b, &before, &after, 5, selection, never, bound, allowance);
+  EXPECT_EQ(phases, (std::vector<int>{0, 1, 3}));
+  EXPECT_NEAR(bound[2], -3.5e-3, 1e-12);
+  EXPECT_EQ(allowance[2], 0.0);
+  // A jump of every phase between the samples: a full sample.
+  phases = analyses::select_phases(
+      505.0, a, b, &before, &after, 5, selection, [](double, double) { return true; }, bound,
+      allowance);
+  EXPECT_TRUE(phases.empty());
+  // Alternate blocks: phase r goes with r + N/2.
+  selection.paired = true;
+  const MapSample pa = sample(500.0, {-1e-3, -9e-3, -1e-3, -9e-3});
+  const MapSample pb = sample(510.0, {-1e-3, -9e-3, -1e-3, -9e-3});
+  selection.resonances.clear();
+  phases = analyses::select_phases(505.0, pa, pb, nullptr, nullptr, 4, selection, never, bound,
+                                   allowance);
+  EXPECT_EQ(phases, (std::vector<int>{0, 2}));
+}
+
+TEST(StabilityMapSelective, LineMapBytesRoundTripWithPhases) {
+  LineMap map;
+  map.fixed = 0.4;
+  MapSample s = phase_sample(512.5, {0, 3});
+  s.phase_bound[1] = -1.25e-2;  // a bound left out
+  map.samples = {phase_sample(500.0, {}), s};
+  const LineMap back = analyses::decode_line_map(analyses::encode_line_map(map));
+  ASSERT_EQ(back.samples.size(), 2u);
+  EXPECT_EQ(back.samples[0].phases, map.samples[0].phases);
+  EXPECT_EQ(back.samples[1].phases, s.phases);
+  EXPECT_EQ(back.samples[1].phase_bound, s.phase_bound);
+  EXPECT_EQ(analyses::encode_line_map(back), analyses::encode_line_map(map));
+}
+
+TEST(StabilityMapSelective, CascadeSegmentGivesTheSameIntervals) {
+  // The typical-section cascade (28 tuned blades) across its transonic
+  // switch and the resonances beside it: full and selective samples give
+  // the same intervals.
+  const model::Study study = switch_study({"flutter_boundary.max_iterations=200"});
+  const auto settings = analyses::read_mode_settings(study.analysis_parameters);
+  LineSpec spec;
+  spec.fixed = 0.6;
+  spec.lo = 290.0;
+  spec.hi = 380.0;
+  spec.scan_points = 6;
+  spec.tolerance = 1e-3;
+  spec.sustained_width = 0.04 * 90.0;
+  const LineMap chosen = analyses::map_line(study, spec, settings);
+  spec.selective_samples = false;
+  const LineMap full = analyses::map_line(study, spec, settings);
+  int selective = 0;
+  for (const MapSample& s : chosen.samples) selective += s.phases.empty() ? 0 : 1;
+  EXPECT_GT(selective, 0);
+  for (const MapSample& s : full.samples) EXPECT_TRUE(s.phases.empty());
+  ASSERT_EQ(chosen.intervals.size(), full.intervals.size());
+  for (std::size_t i = 0; i < full.intervals.size(); ++i) {
+    EXPECT_NEAR(chosen.intervals[i].start, full.intervals[i].start, 1e-3 * 340.0);
+    EXPECT_NEAR(chosen.intervals[i].end, full.intervals[i].end, 1e-3 * 340.0);
+    EXPECT_EQ(chosen.intervals[i].kind, full.intervals[i].kind);
+  }
+  EXPECT_EQ(chosen.sustained, full.sustained);
 }
 
 }  // namespace

@@ -27,8 +27,10 @@ struct LineSpec {
   int max_evaluations = 400;
   int tracked_modes = 3;  ///< least stable modes kept per sample (V-g / V-f)
   /// Samples between two solved ones solve only the phases that can hold
-  /// the least stable mode there (docs/theory/flutter-boundary.md).
-  bool selective_samples = true;
+  /// the least stable mode there (docs/theory/flutter-boundary.md). Off by
+  /// default here (callers such as mistuning_design keep full samples);
+  /// flutter_boundary's `selective_samples` key defaults to true.
+  bool selective_samples = false;
 };
 
 /// Where mu_bar is not smooth along the line, known before any eigen-solve.

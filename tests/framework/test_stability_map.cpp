@@ -326,6 +326,7 @@ TEST(StabilityMapSelective, APhaseThatOvertakesBetweenSamplesIsSolved) {
   selection.resonance_reach = 5.0;
   for (int scan : {6, 20}) {
     LineSpec spec = line(scan);
+    spec.selective_samples = true;
     int calls = 0, selective = 0;
     std::size_t phases_solved = 0;
     const analyses::PhaseEvaluator counted = [&](double x, const std::vector<int>& phases) {
@@ -458,6 +459,7 @@ TEST(StabilityMapSelective, CascadeSegmentGivesTheSameIntervals) {
   spec.scan_points = 6;
   spec.tolerance = 1e-3;
   spec.sustained_width = 0.04 * 90.0;
+  spec.selective_samples = true;
   const LineMap chosen = analyses::map_line(study, spec, settings);
   spec.selective_samples = false;
   const LineMap full = analyses::map_line(study, spec, settings);

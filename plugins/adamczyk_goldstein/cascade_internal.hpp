@@ -30,7 +30,8 @@ constexpr int kMaxNodes = 32;
 // in two parts and the fdlibm minimax polynomials on [-pi/4, pi/4]
 // (largest difference from std::polar 2.5e-16 over 1.2e7 random arguments
 // with |x| < 1e5, measured when this was written).
-inline Complex unit_phase(double x) {
+// The parts written to re and im (a form the loops over samples vectorise).
+inline void unit_phase_parts(double x, double& re_out, double& im_out) {
   constexpr double kTwoOverPi = 6.36619772367581382433e-01;
   constexpr double kPio2Hi = 1.57079632673412561417e+00;
   constexpr double kPio2Lo = 6.07710050650619224932e-11;
@@ -59,10 +60,17 @@ inline Complex unit_phase(double x) {
   // Quadrant q mod 4 without branches (they were mispredicted in the
   // tables, where the quadrant changes from one entry to the next): odd
   // quadrants rotate by pi/2, quadrants 2 and 3 by pi.
-  const long long quadrant = static_cast<long long>(q);
+  // |q| < 2^31 for |x| < 1e6: an int, which the vector units convert to.
+  const int quadrant = static_cast<int>(q);
   const bool odd = (quadrant & 1) != 0, flip = (quadrant & 2) != 0;
   const double re = odd ? -sin_r : cos_r, im = odd ? cos_r : sin_r;
-  return flip ? Complex(-re, -im) : Complex(re, im);
+  re_out = flip ? -re : re;
+  im_out = flip ? -im : im;
+}
+inline Complex unit_phase(double x) {
+  double re, im;
+  unit_phase_parts(x, re, im);
+  return {re, im};
 }
 inline Complex exp_finite(Complex z) { return std::exp(z.real()) * unit_phase(z.imag()); }
 

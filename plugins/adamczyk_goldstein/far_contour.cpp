@@ -3,6 +3,7 @@
 // cascade poles, the contour's shape and Gauss panels, the pole corrections
 // that let every phase of a strip share one contour, the phase weights and
 // the exponential tables of the far kernel's samples.
+#include <algorithm>
 #include <limits>
 
 #include "cascade_internal.hpp"
@@ -408,83 +409,184 @@ void phase_weights(const FarContour& contour, double sigma, std::vector<Complex>
 
 // e^{s_n r_c} for every node n and sample point r_c (rows c). The sample
 // points come in pairs r, -r (c and nc - 1 - c): e^{-s r} is the reciprocal.
-// As in exponential_sums, e^{s r} = e^{Re s r} e^{i Im s r} with the factor
-// that a piece of the contour shares (Re s on the vertical segment, Im s on
-// a ray) computed once per sample, and e^{-s r} from the same two factors.
+// Node m of a panel is s = mid + half t_m with Gauss nodes t_{n-1-m} = -t_m,
+// so e^{s r} = e^{mid r} e^{+-half t_m r}: per panel and sample pair one
+// exponential of mid and one of each half t_m (m < n/2) give all 4n entries
+// by a multiplication each (and the reciprocals). On the vertical segment
+// Re s is the same for all nodes and half is imaginary (the factors are
+// phases), on a ray Im s is the same and half is real (the factors are real
+// exponentials). Each entry carries the rounding of two factors and one
+// product, a few ulp.
 Eigen::MatrixXcd exponential_table(const FarContour& contour, const std::vector<double>& rc) {
   const int nc = static_cast<int>(rc.size());
-  const int half = (nc + 1) / 2;
+  const int half_nc = (nc + 1) / 2;
   const Eigen::Index nodes = static_cast<Eigen::Index>(contour.s.size());
+  const int panels = static_cast<int>(contour.panel_mid.size());
+  const int per_panel = static_cast<int>(nodes) / panels;
+  const GaussRule& rule = gauss(per_panel);
+  const int pairs = per_panel / 2;  // node m < pairs pairs with node per_panel - 1 - m
   Eigen::MatrixXcd table(nc, nodes);
-  std::vector<double> vertical_grow(static_cast<std::size_t>(half));
-  for (int c = 0; c < half; ++c) vertical_grow[c] = std::exp(contour.shape.eps * rc[c]);
-  std::vector<Complex> ray_turn(static_cast<std::size_t>(half));
-  double ray_im = std::numeric_limits<double>::quiet_NaN();
-  for (Eigen::Index i = 0; i < nodes; ++i) {
-    const std::size_t n = static_cast<std::size_t>(i);
-    const Complex s = contour.s[n];
-    const int kind = contour.kind[n];
-    if ((kind == 1 || kind == 2) && s.imag() != ray_im) {
-      ray_im = s.imag();
-      for (int c = 0; c < half; ++c) ray_turn[c] = unit_phase(ray_im * rc[c]);
-    }
-    for (int c = 0; c < half; ++c) {
-      double grow;
-      Complex turn;
-      if (kind == 0) {
-        grow = vertical_grow[c];
-        turn = unit_phase(s.imag() * rc[c]);
-      } else if (kind == 3) {
-        grow = std::exp(s.real() * rc[c]);
-        turn = unit_phase(s.imag() * rc[c]);
-      } else {
-        grow = std::exp(s.real() * rc[c]);
-        turn = ray_turn[c];
+  // Per sample c < half_nc (split real and imaginary parts, so that the
+  // loops over samples are vector loops): e^{eps r} and its reciprocal;
+  // e^{+-mid r}; the local factor e^{half t_m r} (its reciprocal is its
+  // conjugate on the vertical segment, 1 / it on a ray).
+  const std::size_t lanes = static_cast<std::size_t>(half_nc);
+  std::vector<double> vertical_grow(lanes), vertical_shrink(lanes), ray_re(lanes), ray_im(lanes);
+  std::vector<double> centre_re(lanes), centre_im(lanes), inv_re(lanes), inv_im(lanes);
+  std::vector<double> local_re(lanes), local_im(lanes), local_inv_re(lanes), local_inv_im(lanes);
+  std::vector<double> grow(lanes);
+  for (int c = 0; c < half_nc; ++c) {
+    vertical_grow[c] = std::exp(contour.shape.eps * rc[c]);
+    vertical_shrink[c] = 1.0 / vertical_grow[c];
+  }
+  double ray_at = std::numeric_limits<double>::quiet_NaN();
+  const double* r = rc.data();
+  // Column n, rows c (ascending) and nc - 1 - c (descending), of
+  // (a_re + i a_im)(b_re + i b_im) and (inv_re + i inv_im)(binv_re + i binv_im).
+  auto write_pair = [&](Eigen::Index n, const double* b_re, const double* b_im,
+                        const double* binv_re, const double* binv_im) {
+    Complex* column = table.data() + n * nc;
+    for (int c = 0; c < half_nc; ++c)
+      column[c] = Complex(centre_re[c] * b_re[c] - centre_im[c] * b_im[c],
+                          centre_re[c] * b_im[c] + centre_im[c] * b_re[c]);
+    // Second, so that the middle sample of an odd nc (r = 0 to rounding)
+    // holds e^{-s r}, as the mirror of every other.
+    for (int c = 0; c < half_nc; ++c)
+      column[nc - 1 - c] = Complex(inv_re[c] * binv_re[c] - inv_im[c] * binv_im[c],
+                                   inv_re[c] * binv_im[c] + inv_im[c] * binv_re[c]);
+  };
+  for (int p = 0; p < panels; ++p) {
+    const Complex mid = contour.panel_mid[p], half = contour.panel_half[p];
+    const int first = p * per_panel;
+    const int kind = contour.kind[first];
+    if (kind == 0) {
+      for (int c = 0; c < half_nc; ++c) {
+        double tr, ti;
+        unit_phase_parts(mid.imag() * r[c], tr, ti);
+        centre_re[c] = vertical_grow[c] * tr;
+        centre_im[c] = vertical_grow[c] * ti;
+        inv_re[c] = vertical_shrink[c] * tr;
+        inv_im[c] = -(vertical_shrink[c] * ti);
       }
-      table(c, i) = grow * turn;
-      table(nc - 1 - c, i) = std::conj(turn) / grow;
+    } else {
+      if (kind != 3 && mid.imag() != ray_at) {
+        ray_at = mid.imag();
+        for (int c = 0; c < half_nc; ++c) unit_phase_parts(ray_at * r[c], ray_re[c], ray_im[c]);
+      }
+      // The library exponentials first, the rest in vector loops.
+      for (int c = 0; c < half_nc; ++c) grow[c] = std::exp(mid.real() * r[c]);
+      for (int c = 0; c < half_nc; ++c) {
+        const double shrink = 1.0 / grow[c];
+        double tr, ti;
+        if (kind == 3) {
+          unit_phase_parts(mid.imag() * r[c], tr, ti);
+        } else {
+          tr = ray_re[c];
+          ti = ray_im[c];
+        }
+        centre_re[c] = grow[c] * tr;
+        centre_im[c] = grow[c] * ti;
+        inv_re[c] = shrink * tr;
+        inv_im[c] = -(shrink * ti);
+      }
+    }
+    for (int m = 0; m < pairs; ++m) {
+      const Eigen::Index lo = first + m, hi = first + per_panel - 1 - m;
+      if (kind == 0) {
+        const double a = half.imag() * rule.t[m];
+        for (int c = 0; c < half_nc; ++c) {
+          unit_phase_parts(a * r[c], local_re[c], local_im[c]);
+          local_inv_im[c] = -local_im[c];
+        }
+        write_pair(lo, local_re.data(), local_im.data(), local_re.data(), local_inv_im.data());
+        write_pair(hi, local_re.data(), local_inv_im.data(), local_re.data(), local_im.data());
+      } else {
+        const Complex a = half * rule.t[m];
+        for (int c = 0; c < half_nc; ++c) grow[c] = std::exp(a.real() * r[c]);
+        for (int c = 0; c < half_nc; ++c) {
+          const double shrink = 1.0 / grow[c];
+          double tr = 1.0, ti = 0.0;
+          if (kind == 3) unit_phase_parts(a.imag() * r[c], tr, ti);
+          local_re[c] = grow[c] * tr;
+          local_im[c] = grow[c] * ti;
+          local_inv_re[c] = shrink * tr;
+          local_inv_im[c] = -(shrink * ti);
+        }
+        write_pair(lo, local_re.data(), local_im.data(), local_inv_re.data(), local_inv_im.data());
+        write_pair(hi, local_inv_re.data(), local_inv_im.data(), local_re.data(), local_im.data());
+      }
+    }
+    if (per_panel % 2 == 1) {
+      // The middle node, t = 0 (Newton's root of the odd P_n, |t| < 1e-16).
+      std::fill(local_re.begin(), local_re.end(), 1.0);
+      std::fill(local_im.begin(), local_im.end(), 0.0);
+      write_pair(first + pairs, local_re.data(), local_im.data(), local_re.data(), local_im.data());
     }
   }
   return table;
 }
 
-// K_far(r_c) = sum_n weight_n e^{s_n r_c} for a contour used once. On the
-// vertical segment Re s is fixed, on each ray Im s is, so one factor is
-// shared and the other is a real exponential or a sincos; e^{-s r} is the
-// conjugate (vertical segment) or reciprocal of e^{s r}.
+// K_far(r_c) = sum_n weight_n e^{s_n r_c} for a contour used once, by the
+// same factors as exponential_table: per panel and sample pair
+// e^{+-mid r} (sum_m weight_m e^{+-half t_m r}).
 Eigen::VectorXcd exponential_sums(const FarContour& contour, const std::vector<Complex>& weight,
                                   const std::vector<double>& rc) {
   const int nc = static_cast<int>(rc.size());
-  Eigen::VectorXcd kc(nc);
+  const int panels = static_cast<int>(contour.panel_mid.size());
+  const int per_panel = static_cast<int>(contour.s.size()) / panels;
+  const GaussRule& rule = gauss(per_panel);
+  const int pairs = per_panel / 2;
+  Eigen::VectorXcd kc = Eigen::VectorXcd::Zero(nc);
   for (int c = 0; c < (nc + 1) / 2; ++c) {
     const int mirror = nc - 1 - c;
-    Complex vertical[2] = {}, general[2] = {}, ray_sum[2][2] = {};
-    double ray_im[2] = {0.0, 0.0};
-    for (std::size_t n = 0; n < contour.s.size(); ++n) {
-      const Complex s = contour.s[n], w = weight[n];
-      const int kind = contour.kind[n];
+    const double r = rc[c];
+    const double vertical_grow = std::exp(contour.shape.eps * r);
+    const double vertical_shrink = 1.0 / vertical_grow;
+    Complex plus(0.0, 0.0), minus(0.0, 0.0);
+    for (int p = 0; p < panels; ++p) {
+      const Complex mid = contour.panel_mid[p], half = contour.panel_half[p];
+      const int first = p * per_panel;
+      const int kind = contour.kind[first];
+      const Complex turn = unit_phase(mid.imag() * r);
+      Complex centre, centre_inv;
       if (kind == 0) {
-        const Complex e = unit_phase(s.imag() * rc[c]);
-        vertical[0] += w * e;
-        vertical[1] += w * std::conj(e);
-      } else if (kind == 3) {
-        const Complex e = exp_finite(s * rc[c]);
-        general[0] += w * e;
-        general[1] += w / e;
+        centre = vertical_grow * turn;
+        centre_inv = vertical_shrink * std::conj(turn);
       } else {
-        const double e = std::exp(s.real() * rc[c]);
-        ray_sum[kind - 1][0] += w * e;
-        ray_sum[kind - 1][1] += w / e;
-        ray_im[kind - 1] = s.imag();
+        const double grow = std::exp(mid.real() * r);
+        centre = grow * turn;
+        centre_inv = std::conj(turn) * (1.0 / grow);
       }
+      Complex sum_plus(0.0, 0.0), sum_minus(0.0, 0.0);
+      for (int m = 0; m < pairs; ++m) {
+        const double tr = rule.t[m] * r;
+        Complex forward, backward;
+        if (kind == 0) {
+          forward = unit_phase(half.imag() * tr);
+          backward = std::conj(forward);
+        } else if (kind == 3) {
+          const double grow = std::exp(half.real() * tr);
+          const Complex local = unit_phase(half.imag() * tr);
+          forward = grow * local;
+          backward = std::conj(local) * (1.0 / grow);
+        } else {
+          const double grow = std::exp(half.real() * tr);
+          forward = grow;
+          backward = 1.0 / grow;
+        }
+        const Complex w_lo = weight[first + m], w_hi = weight[first + per_panel - 1 - m];
+        sum_plus += w_lo * forward + w_hi * backward;
+        sum_minus += w_lo * backward + w_hi * forward;
+      }
+      if (per_panel % 2 == 1) {
+        sum_plus += weight[first + pairs];
+        sum_minus += weight[first + pairs];
+      }
+      plus += centre * sum_plus;
+      minus += centre_inv * sum_minus;
     }
-    for (int side = 0; side < (c == mirror ? 1 : 2); ++side) {
-      const double r = side == 0 ? rc[c] : -rc[c];
-      kc[side == 0 ? c : mirror] = general[side] +
-                                   std::exp(contour.shape.eps * r) * vertical[side] +
-                                   unit_phase(ray_im[0] * r) * ray_sum[0][side] +
-                                   unit_phase(ray_im[1] * r) * ray_sum[1][side];
-    }
+    kc[c] = plus;
+    if (mirror != c) kc[mirror] = minus;
   }
   return kc;
 }

@@ -178,6 +178,19 @@ void add_scaled(Eigen::MatrixXcd& target, Complex factor, const Eigen::MatrixXcd
                                static_cast<std::size_t>(source.size()));
 }
 
+// The p Gauss points t of the partial panel [a, x] and the kernel H(x - t)
+// at them, in one batch (the pressure matrix and the image rows both
+// integrate over the panel a node lies in, up to the node).
+void partial_panel_kernel(const CascadeGeometry& g, const GaussRule& rule, int p, double a,
+                          double x, double* t, Complex* h) {
+  double r[kMaxNodes];
+  for (int m = 0; m < p; ++m) {
+    t[m] = 0.5 * (a + x) + 0.5 * (x - a) * rule.t[m];
+    r[m] = x - t[m];
+  }
+  kernel_h_many(g, r, h, p);
+}
+
 // Blade pressure from the emitted downwash, p = (a + H * a) / beta, as a
 // matrix on the blade nodes (Nystrom on full panels, Lagrange on the partial one).
 Eigen::MatrixXcd pressure_matrix(const CascadeGeometry& g, const Mesh& mesh) {
@@ -197,14 +210,10 @@ Eigen::MatrixXcd pressure_matrix(const CascadeGeometry& g, const Mesh& mesh) {
     for (int j = 0; j < pn.first; ++j) radius[j] = xi - mesh.x(j);
     kernel_h0_many(g, radius.data(), kernel.data(), pn.first);
     for (int j = 0; j < pn.first; ++j) to_p(i, j) += phase_out * phase_in[j] * kernel[j];
-    // The own panel's part by a Gauss rule on [a, x_i] (kernel values in one batch).
-    double t[kMaxNodes], r[kMaxNodes];
+    // The own panel's part by a Gauss rule on [a, x_i].
+    double t[kMaxNodes];
     Complex h[kMaxNodes];
-    for (int m = 0; m < p; ++m) {
-      t[m] = 0.5 * (pn.a + xi) + 0.5 * (xi - pn.a) * rule.t[m];
-      r[m] = xi - t[m];
-    }
-    kernel_h_many(g, r, h, p);
+    partial_panel_kernel(g, rule, p, pn.a, xi, t, h);
     for (int m = 0; m < p; ++m) {
       const Complex v = 0.5 * (xi - pn.a) * rule.w[m] * h[m];
       mesh.lagrange(last, t[m], lag);
@@ -381,13 +390,9 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
       for (int i = 0; i < first; ++i) radius[i] = xj - mesh.x(i);
       kernel_h0_many(g, radius.data(), kernel.data(), first);
       for (int i = 0; i < first; ++i) b(j, i) = phase_out * phase_in[i] * kernel[i];
-      double t[kMaxNodes], r[kMaxNodes];
+      double t[kMaxNodes];
       Complex h[kMaxNodes];
-      for (int m = 0; m < p; ++m) {
-        t[m] = 0.5 * (pn.a + xj) + 0.5 * (xj - pn.a) * rule.t[m];
-        r[m] = xj - t[m];
-      }
-      kernel_h_many(g, r, h, p);
+      partial_panel_kernel(g, rule, p, pn.a, xj, t, h);
       for (int m = 0; m < p; ++m) {
         const Complex v = 0.5 * (xj - pn.a) * rule.w[m] * h[m];
         mesh.lagrange(static_cast<int>(pi), t[m], lag);

@@ -18,46 +18,6 @@ namespace astromic::analyses {
 
 namespace {
 
-// The least stable mode of interest at x, as the map takes it: a mode that
-// did not converge but whose last iterate comes within 1e-3 of the least
-// stable one makes the sample's sign uncertain.
-MapSample crossing_sample(const model::Study& study, const LineSpec& spec, double x,
-                          const CascadeModesSettings& settings) {
-  const CascadeModesResult r = cascade_modes(study, map_detail::point_at(study, spec, x), settings);
-  MapSample s;
-  s.x = x;
-  const CascadeMode* worst_unconverged = nullptr;
-  std::vector<CascadeMode> converged;
-  for (const auto& m : r.modes) {
-    if (m.converged) {
-      converged.push_back(m);
-    } else if (!worst_unconverged || m.summary.mu_bar > worst_unconverged->summary.mu_bar) {
-      worst_unconverged = &m;
-    }
-  }
-  if (r.least_stable >= 0) {
-    s.critical = r.modes[r.least_stable];
-  } else if (worst_unconverged) {
-    s.critical = *worst_unconverged;  // only unconverged modes: their last iterate
-  } else {
-    throw DomainError("no mode of interest found (check [flutter_boundary] families)");
-  }
-  s.mu_bar = s.critical.summary.mu_bar;
-  s.unconverged = worst_unconverged && worst_unconverged->summary.mu_bar > s.mu_bar - 1e-3;
-  if (s.unconverged) s.unconverged_note = r.unconverged;
-  std::stable_sort(converged.begin(), converged.end(),
-                   [](const CascadeMode& a, const CascadeMode& b) {
-                     return a.summary.mu_bar > b.summary.mu_bar;
-                   });
-  converged.resize(std::min(converged.size(), static_cast<std::size_t>(spec.tracked_modes)));
-  s.least_stable = std::move(converged);
-  for (const auto& strip : r.strips) {
-    s.strip_models.push_back(strip.theory + " (" + strip.rule + ")");
-    s.strip_span.push_back(strip.span_fraction);
-  }
-  return s;
-}
-
 // Whether mu_bar jumps across the final bracket [a, b]: the change there is
 // ten times what the slopes on either side (secants through the two samples
 // nearest the bracket on that side) explain. The detail names the strips
@@ -195,8 +155,9 @@ LineMap first_crossing_line(const model::Study& study, const LineSpec& spec,
     if (b.mach_limit == 1.0) jumps.push_back(b);
   std::stable_sort(jumps.begin(), jumps.end(),
                    [](const Breakpoint& l, const Breakpoint& r) { return l.x < r.x; });
-  return first_crossing_samples(
-      spec, jumps, [&](double x) { return crossing_sample(study, spec, x, settings); });
+  return first_crossing_samples(spec, jumps, [&](double x) {
+    return map_detail::solve_sample(study, spec, x, settings, {});
+  });
 }
 
 }  // namespace astromic::analyses

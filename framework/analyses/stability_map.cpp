@@ -19,14 +19,39 @@ using namespace map_detail;
 
 namespace {
 
-MapSample evaluate(const model::Study& study, const LineSpec& spec, double x,
-                   const CascadeModesSettings& all_phases, const std::vector<int>& phases) {
+std::string span_text(double eta) {
+  std::ostringstream os;
+  os << std::setprecision(3) << eta;
+  return os.str();
+}
+
+// mu_bar of a smooth function between two samples, with |mu''| <= c and a
+// noise `floor` that vanishes at the samples: the extreme value of the
+// linear interpolant plus the bound, on the side of zero that matters.
+bool sign_certain(double fa, double fb, double h, double c, double floor) {
+  if ((fa > 0.0) != (fb > 0.0)) return false;
+  const double k = 0.5 * c * h * h + 4.0 * floor;  // bound of the bump, times t (1 - t)
+  // Stable pair: the largest of fa + (fb - fa) t + k t (1 - t) must stay <= 0;
+  // unstable pair: the smallest of fa + (fb - fa) t - k t (1 - t) must stay > 0.
+  const double s = fa > 0.0 ? -1.0 : 1.0;
+  const double ga = s * fa, gb = s * fb;  // now "stable-like": want max(g + k t(1-t)) < 0
+  double t = k > 0.0 ? 0.5 + (gb - ga) / (2.0 * k) : (gb > ga ? 1.0 : 0.0);
+  t = std::clamp(t, 0.0, 1.0);
+  const double peak = ga + (gb - ga) * t + k * t * (1.0 - t);
+  return peak < 0.0;
+}
+
+}  // namespace
+
+MapSample map_detail::solve_sample(const model::Study& study, const LineSpec& spec, double x,
+                                   const CascadeModesSettings& all_phases,
+                                   const std::vector<int>& phases) {
   CascadeModesSettings settings = all_phases;
   settings.phases = phases;
   const CascadeModesResult r = cascade_modes(study, point_at(study, spec, x), settings);
   // No mode of interest on the phases selected (a mode left the frequency
   // window there): the whole cascade decides.
-  if (!phases.empty() && r.modes.empty()) return evaluate(study, spec, x, all_phases, {});
+  if (!phases.empty() && r.modes.empty()) return solve_sample(study, spec, x, all_phases, {});
   MapSample s;
   s.x = x;
   s.phases = phases;
@@ -67,37 +92,13 @@ MapSample evaluate(const model::Study& study, const LineSpec& spec, double x,
   return s;
 }
 
-std::string span_text(double eta) {
-  std::ostringstream os;
-  os << std::setprecision(3) << eta;
-  return os.str();
-}
-
-// mu_bar of a smooth function between two samples, with |mu''| <= c and a
-// noise `floor` that vanishes at the samples: the extreme value of the
-// linear interpolant plus the bound, on the side of zero that matters.
-bool sign_certain(double fa, double fb, double h, double c, double floor) {
-  if ((fa > 0.0) != (fb > 0.0)) return false;
-  const double k = 0.5 * c * h * h + 4.0 * floor;  // bound of the bump, times t (1 - t)
-  // Stable pair: the largest of fa + (fb - fa) t + k t (1 - t) must stay <= 0;
-  // unstable pair: the smallest of fa + (fb - fa) t - k t (1 - t) must stay > 0.
-  const double s = fa > 0.0 ? -1.0 : 1.0;
-  const double ga = s * fa, gb = s * fb;  // now "stable-like": want max(g + k t(1-t)) < 0
-  double t = k > 0.0 ? 0.5 + (gb - ga) / (2.0 * k) : (gb > ga ? 1.0 : 0.0);
-  t = std::clamp(t, 0.0, 1.0);
-  const double peak = ga + (gb - ga) * t + k * t * (1.0 - t);
-  return peak < 0.0;
-}
-
-}  // namespace
-
 LineMap map_line(const model::Study& study, const LineSpec& spec,
                  const CascadeModesSettings& settings) {
   LineMap map;
   map.fixed = spec.fixed;
   std::map<double, MapSample> samples;
   const PhaseEvaluator evaluate_phases = [&](double x, const std::vector<int>& phases) {
-    return evaluate(study, spec, x, settings, phases);
+    return solve_sample(study, spec, x, settings, phases);
   };
   const std::function<MapSample(double)> evaluate_at = [&](double x) {
     return evaluate_phases(x, {});

@@ -41,6 +41,14 @@ std::vector<Breakpoint> resonance_breakpoints(const model::Study& study, const L
 double phase_mode_frequency(const model::Study& study, const LineSpec& spec, double x, int r,
                             const CascadeModesSettings& settings);
 
+/// One sample: cascade_modes at x (on `phases` only when not empty; the
+/// whole cascade when no mode of interest lies on them), reduced to the
+/// least stable mode, the tracked modes, the strips' models and whether an
+/// unconverged mode makes the sign uncertain (its last iterate within 1e-3
+/// of the least stable converged one).
+MapSample solve_sample(const model::Study& study, const LineSpec& spec, double x,
+                       const CascadeModesSettings& settings, const std::vector<int>& phases);
+
 /// The sample at x: from `samples` when solved before, else solved by
 /// `evaluate` and kept, counting `evaluations`; a ConvergenceError once
 /// spec.max_evaluations solves are spent.

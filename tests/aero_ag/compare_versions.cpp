@@ -21,6 +21,7 @@
 #include <string>
 
 #include "../common/seeded_stream.hpp"
+#include "random_cases.hpp"
 #include "supersonic_cascade.hpp"
 
 namespace {
@@ -42,19 +43,12 @@ int main(int argc, char** argv) {
   int phases_left = 0;
   for (int i = 0; i < count; ++i) {
     if (phases_left == 0) {
-      c.mach = rng.uniform(1.05, 2.5);
-      const double axial = rng.uniform(0.3, 0.95);
-      c.stagger_rad = std::acos(axial / c.mach);
-      c.reduced_frequency = rng.uniform(0.02, 2.0);
-      c.gap_chord = rng.uniform(0.4, 2.0);
-      c.pivot = rng.uniform(-0.5, 0.5);
+      astromic::testing::draw_supersonic_strip(rng, c);
       // One case alone (a new strip) or a strip of 2-6 phases.
       phases_left = rng.uniform(0.0, 1.0) < 0.5 ? 1 : 2 + static_cast<int>(rng.uniform(0.0, 5.0));
     }
     --phases_left;
-    do {
-      c.ibpa_rad = rng.uniform(-M_PI, M_PI);
-    } while (SupersonicCascade::resonance_margin(c) < 0.02);
+    astromic::testing::draw_phase_off_resonance(rng, c);
     std::printf("%d %.17g %.17g %.17g %.17g %.17g %.17g |", i, c.mach, c.reduced_frequency,
                 c.gap_chord, c.stagger_rad, c.ibpa_rad, c.pivot);
     const double start = cpu_seconds();

@@ -23,6 +23,7 @@
 #include <string>
 
 #include "../common/seeded_stream.hpp"
+#include "random_cases.hpp"
 #include "supersonic_cascade.hpp"
 
 namespace {
@@ -57,15 +58,8 @@ int main(int argc, char** argv) {
   double low = 1e300, high = 0.0;
   AeroCase c;
   for (int i = 0; i < count; ++i) {
-    c.mach = rng.uniform(1.05, 2.5);
-    const double axial = rng.uniform(0.3, 0.95);
-    c.stagger_rad = std::acos(axial / c.mach);
-    c.reduced_frequency = rng.uniform(0.02, 2.0);
-    c.gap_chord = rng.uniform(0.4, 2.0);
-    c.pivot = rng.uniform(-0.5, 0.5);
-    do {
-      c.ibpa_rad = rng.uniform(-M_PI, M_PI);
-    } while (SupersonicCascade::resonance_margin(c) < 0.02);
+    astromic::testing::draw_supersonic_strip(rng, c);
+    astromic::testing::draw_phase_off_resonance(rng, c);
     try {
       const auto coarse = SupersonicCascade::evaluate_at(c, rung(6, 0.7, 8));
       const auto second = SupersonicCascade::evaluate_at(c, rung(7, 0.7, 9));
@@ -78,7 +72,7 @@ int main(int argc, char** argv) {
       std::printf(
           "%3d M %.3f k %.3f s/c %.2f axial %.2f margin %.3f | true %.2e estimate %.2e | "
           "contour part %.2e blade part %.2e\n",
-          i, c.mach, c.reduced_frequency, c.gap_chord, axial,
+          i, c.mach, c.reduced_frequency, c.gap_chord, c.mach * std::cos(c.stagger_rad),
           SupersonicCascade::resonance_margin(c), truth, estimate,
           max_diff(second, contour_only) / scale, max_diff(second, blade_only) / scale);
       if (truth > 0.0) {

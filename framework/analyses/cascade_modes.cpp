@@ -373,9 +373,7 @@ std::vector<model::IteratedMode> iterate_least_stable(
       if (!failed)
         unscreened_mu[risky[k]] =
             summarize(probed[k].pair, result.problem, result.cascade.blades).mu_bar;
-      if (failed || summarize(probed[k].pair, result.problem, result.cascade.blades).mu_bar +
-                            2.0 * calm_shift >=
-                        best) {
+      if (failed || unscreened_mu[risky[k]] + 2.0 * calm_shift >= best) {
         rescreen.push_back(failed ? chosen[risky[k]] : probed[k].pair);
         rescreen_index.push_back(risky[k]);
       }

@@ -290,23 +290,17 @@ std::vector<int> select_phases(double x, const MapSample& a, const MapSample& b,
       // them); the bump of a function with |f''| <= c over the line through
       // its end values is at most c (x - a)(b - x) / 2.
       double c = -1.0;
-      auto triple = [&](const MapSample* p0, const MapSample& p1, const MapSample& p2) {
-        if (!p0 || p0->phase_bound.size() != n || breaks_between(p0->x, p2.x)) return;
-        const double y0 = p0->phase_bound[u], y1 = p1.phase_bound[u], y2 = p2.phase_bound[u];
-        if (!std::isfinite(y0)) return;
-        const double h1 = p1.x - p0->x, h2 = p2.x - p1.x;
+      auto triple = [&](const MapSample* p0, const MapSample& p1, const MapSample* p2) {
+        if (!p0 || !p2 || p0->phase_bound.size() != n || p2->phase_bound.size() != n ||
+            breaks_between(p0->x, p2->x))
+          return;
+        const double y0 = p0->phase_bound[u], y1 = p1.phase_bound[u], y2 = p2->phase_bound[u];
+        if (!std::isfinite(y0) || !std::isfinite(y2)) return;
+        const double h1 = p1.x - p0->x, h2 = p2->x - p1.x;
         c = std::max(c, std::abs(2.0 * ((y2 - y1) / h2 - (y1 - y0) / h1) / (h1 + h2)));
       };
-      triple(before_a, a, b);
-      if (after_b) {
-        // (a, b, after_b) written as a triple ending at after_b.
-        if (after_b->phase_bound.size() == n && !breaks_between(a.x, after_b->x) &&
-            std::isfinite(after_b->phase_bound[u])) {
-          const double y0 = ya, y1 = yb, y2 = after_b->phase_bound[u];
-          const double h1 = h, h2 = after_b->x - b.x;
-          c = std::max(c, std::abs(2.0 * ((y2 - y1) / h2 - (y1 - y0) / h1) / (h1 + h2)));
-        }
-      }
+      triple(before_a, a, &b);
+      triple(&a, b, after_b);
       // No triple beside [a, b] within one smooth segment: the curvature is
       // not known, and the bound carries kResonanceAllowance instead.
       bound = (1.0 - t) * ya + t * yb + (c >= 0.0 ? 0.5 * c * (x - a.x) * (b.x - x) : 0.0);

@@ -1,20 +1,21 @@
 # Framework tests: configs, plugin loading, results, CLI behaviour.
+# A plugin of bad_plugins/NAME.cpp built into DIR.
+function(astromic_bad_plugin name dir)
+  add_library(bad_${name} MODULE bad_plugins/${name}.cpp)
+  target_link_libraries(bad_${name} PRIVATE astromic::sdk)
+  set_target_properties(bad_${name} PROPERTIES PREFIX "" OUTPUT_NAME ${name}
+    CXX_VISIBILITY_PRESET hidden LIBRARY_OUTPUT_DIRECTORY ${dir})
+endfunction()
 set(BAD_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/bad_plugins)
 foreach(bad missing_entry abi_mismatch wrong_kind throwing_factory nan_aero)
-  add_library(bad_${bad} MODULE bad_plugins/${bad}.cpp)
-  target_link_libraries(bad_${bad} PRIVATE astromic::sdk)
-  set_target_properties(bad_${bad} PROPERTIES PREFIX "" OUTPUT_NAME ${bad}
-    CXX_VISIBILITY_PRESET hidden LIBRARY_OUTPUT_DIRECTORY ${BAD_PLUGIN_DIR})
+  astromic_bad_plugin(${bad} ${BAD_PLUGIN_DIR})
   list(APPEND BAD_PLUGIN_TARGETS bad_${bad})
 endforeach()
 # Plugins whose code crashes, exits or hangs as soon as it is loaded: in a
 # folder of their own, so that only the tests meant for them wait for them.
 set(HOSTILE_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/hostile_plugins)
 foreach(bad crash_in_init exit_in_init hang_in_init)
-  add_library(bad_${bad} MODULE bad_plugins/${bad}.cpp)
-  target_link_libraries(bad_${bad} PRIVATE astromic::sdk)
-  set_target_properties(bad_${bad} PROPERTIES PREFIX "" OUTPUT_NAME ${bad}
-    CXX_VISIBILITY_PRESET hidden LIBRARY_OUTPUT_DIRECTORY ${HOSTILE_PLUGIN_DIR})
+  astromic_bad_plugin(${bad} ${HOSTILE_PLUGIN_DIR})
   list(APPEND BAD_PLUGIN_TARGETS bad_${bad})
 endforeach()
 
@@ -41,31 +42,25 @@ add_test(NAME sdk_example_builds_and_runs
           ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sdk_example)
 set_tests_properties(sdk_example_builds_and_runs PROPERTIES TIMEOUT 600)
 
-# Eigenvalue sensitivities and mistuning design against full iterated runs.
-add_executable(test_sensitivities test_sensitivities.cpp)
-target_link_libraries(test_sensitivities PRIVATE astromic_builtins GTest::gtest_main)
-target_compile_definitions(test_sensitivities PRIVATE
-  ASTROMIC_CLI="$<TARGET_FILE:astromic>"
-  ASTROMIC_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  ASTROMIC_TEST_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/configs")
-add_dependencies(test_sensitivities astromic astromic_plugins)
-gtest_discover_tests(test_sensitivities DISCOVERY_TIMEOUT 60)
-# Mistuning design: k-type assignments, boundary shift, robustness.
-add_executable(test_mistuning_design test_mistuning_design.cpp)
-target_link_libraries(test_mistuning_design PRIVATE astromic_builtins GTest::gtest_main)
-target_compile_definitions(test_mistuning_design PRIVATE
-  ASTROMIC_CLI="$<TARGET_FILE:astromic>"
-  ASTROMIC_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  ASTROMIC_TEST_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/configs")
-add_dependencies(test_mistuning_design astromic astromic_plugins)
-gtest_discover_tests(test_mistuning_design DISCOVERY_TIMEOUT 60)
+# A test executable of NAME.cpp that runs the CLI on the configs of
+# tests/framework/configs and configs/.
+function(astromic_cli_gtest name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE astromic_builtins GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    ASTROMIC_CLI="$<TARGET_FILE:astromic>"
+    ASTROMIC_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    ASTROMIC_TEST_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/configs")
+  add_dependencies(${name} astromic astromic_plugins)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+# Eigenvalue sensitivities against full iterated runs.
+astromic_cli_gtest(test_sensitivities)
+# Mistuning design: the designs verified by full runs, k-type assignments,
+# boundary shift, robustness.
+astromic_cli_gtest(test_mistuning_design)
 # Mistuning statistics (random stream, aero table, fast sample solve, CLI).
-add_executable(test_mistuning_statistics test_mistuning_statistics.cpp)
-target_link_libraries(test_mistuning_statistics PRIVATE astromic_builtins GTest::gtest_main)
-target_compile_definitions(test_mistuning_statistics PRIVATE
-  ASTROMIC_CLI="$<TARGET_FILE:astromic>" ASTROMIC_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(test_mistuning_statistics astromic astromic_plugins)
-gtest_discover_tests(test_mistuning_statistics DISCOVERY_TIMEOUT 60)
+astromic_cli_gtest(test_mistuning_statistics)
 # Two MPI ranks give the same bytes as one process (skipped without MPI).
 add_test(NAME mpi_two_ranks_byte_identical
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_byte_identical.sh $<TARGET_FILE:astromic>

@@ -1,7 +1,8 @@
-// The mistuning_design analysis beyond its optimiser (docs/theory/
-// sensitivities.md, section 7): the enumeration of k-type assignments
-// against Burnside's count of bracelets, the discrete design's alternate
-// assignment against alternate mistuning, P(flutter) at spread 0 against the
+// The mistuning_design analysis (docs/theory/sensitivities.md, section 7):
+// the max_margin and min_mistuning designs of the MISER-type cascade
+// verified by full runs, the enumeration of k-type assignments against
+// Burnside's count of bracelets, the discrete design's alternate assignment
+// against alternate mistuning, P(flutter) at spread 0 against the
 // deterministic full run, and the flutter-boundary shift of a zero pattern.
 #include <gtest/gtest.h>
 
@@ -113,6 +114,67 @@ std::string miser_design(const std::string& design) {
 }
 
 }  // namespace
+
+TEST(MistuningDesign, MaxMarginIsVerifiedAndNeverWorseThanAlternate) {
+  const auto dir = astromic::testing::fresh_dir("design_a");
+  astromic::testing::write_text(
+      dir / "design.toml",
+      miser_design(
+          "problem = \"max_margin\"\nparameter = \"frequency:torsion\"\n"
+          "delta_max = [0.02]\nrandom_starts = 1\nmax_evaluations = 15\nblade_types = 2\n"));
+  const auto run = astromic::testing::run_cli("run design.toml -o out", dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string csv = astromic::testing::read_text(dir / "out" / "design_runs.csv");
+  std::cout << csv;
+  // Every start: the verified run agrees with the optimiser's last value.
+  std::istringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);
+  int starts = 0;
+  double alternate = 0.0, best = 1e300;
+  while (std::getline(lines, line)) {
+    std::vector<std::string> f;
+    std::stringstream cells(line);
+    for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
+    ASSERT_GE(f.size(), 9u);
+    if (f[8] == "discrete") {  // the best design with 2 blade types, verified
+      EXPECT_LT(std::stod(f[3]), std::stod(f[4]) + 1e-12);
+      continue;
+    }
+    const double optimiser = std::stod(f[2]), verified = std::stod(f[3]);
+    alternate = std::stod(f[4]);
+    EXPECT_NEAR(optimiser, verified, 1e-6);
+    best = std::min(best, verified);
+    ++starts;
+  }
+  EXPECT_EQ(starts, 2);
+  EXPECT_LE(best, alternate + 1e-12) << "the optimum is never worse than alternate +-delta_max";
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "pattern_dmax_2.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "pattern_dmax_2_types_2.csv"));
+}
+
+TEST(MistuningDesign, MinMistuningMeetsTheMarginWithLessThanTheAlternateBound) {
+  const auto dir = astromic::testing::fresh_dir("design_b");
+  astromic::testing::write_text(
+      dir / "design.toml",
+      miser_design("problem = \"min_mistuning\"\nparameter = \"frequency:torsion\"\n"
+                   "delta_max = [0.1]\nmargin = 1e-3\nrandom_starts = 0\nmax_evaluations = 20\n"));
+  const auto run = astromic::testing::run_cli("run design.toml -o out", dir);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::string csv = astromic::testing::read_text(dir / "out" / "design_runs.csv");
+  std::cout << csv;
+  std::istringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);
+  std::getline(lines, line);
+  std::vector<std::string> f;
+  std::stringstream cells(line);
+  for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
+  ASSERT_GE(f.size(), 6u);
+  EXPECT_LE(std::stod(f[3]), -1e-3 + 1e-6) << "verified: every mode meets the margin";
+  EXPECT_LT(std::stod(f[5]), 0.1) << "smaller than the bound";
+  EXPECT_GT(std::stod(f[5]), 0.0);
+}
 
 // The MISER-type cascade of 8 typical sections: at 2 % frequency mistuning
 // it still flutters, at 10 % alternate mistuning is stable (both verified).

@@ -250,24 +250,45 @@ TEST(Statistics, AeroTableReproducesTheAerodynamics) {
   EXPECT_GT(near_checked, 10);
 }
 
-TEST(Statistics, FastSampleSolveMatchesExactFrequencyIteration) {
-  const model::Study study = load(kConfig);
-  const OperatingPoint op = *study.operating_point;
-  const int n = study.structure->geometry().blade_count;
-  const double omega0 = 1391.1;
-  const BladeMatrices nominal = study.structure->assemble(op, BladeModification{});
-  const st::AeroTable table(study, nominal, op, n, 0.97 * omega0, 1.03 * omega0, 1e-4);
-  st::SampleSolveSettings settings;
-  settings.modes = analyses::read_mode_settings(study.analysis_parameters);
-  for (int sample = 0; sample < 2; ++sample) {
-    const auto f =
-        st::sample_factors(11, 1, sample, n, st::FactorLaw{st::Distribution::normal, 0.03});
-    std::vector<BladeMatrices> blades;
-    for (int b = 0; b < n; ++b) {
+namespace {
+
+// The design point of kConfig, its aero table over [lo, hi] x omega0 and
+// its mode settings: what the sample-solve tests start from.
+struct DesignPointSamples {
+  DesignPointSamples(double lo, double hi, double table_tolerance)
+      : study(load(kConfig)),
+        op(*study.operating_point),
+        n(study.structure->geometry().blade_count),
+        table(study, study.structure->assemble(op, BladeModification{}), op, n, lo * omega0,
+              hi * omega0, table_tolerance) {
+    settings.modes = analyses::read_mode_settings(study.analysis_parameters);
+  }
+  /// The blades with GJ scaled by `gj_scale` (one factor per blade).
+  std::vector<BladeMatrices> blades(const std::vector<double>& gj_scale) const {
+    std::vector<BladeMatrices> out;
+    for (double f : gj_scale) {
       BladeModification m;
-      m.property_scale["GJ"] = f[b];
-      blades.push_back(study.structure->assemble(op, m));
+      m.property_scale["GJ"] = f;
+      out.push_back(study.structure->assemble(op, m));
     }
+    return out;
+  }
+  const double omega0 = 1391.1;
+  const model::Study study;
+  const OperatingPoint op;
+  const int n;
+  const st::AeroTable table;
+  st::SampleSolveSettings settings;
+};
+
+}  // namespace
+
+TEST(Statistics, FastSampleSolveMatchesExactFrequencyIteration) {
+  const DesignPointSamples point(0.97, 1.03, 1e-4);
+  const auto& [omega0, study, op, n, table, settings] = point;
+  for (int sample = 0; sample < 2; ++sample) {
+    const std::vector<BladeMatrices> blades = point.blades(
+        st::sample_factors(11, 1, sample, n, st::FactorLaw{st::Distribution::normal, 0.03}));
     const auto fast = st::least_stable_mode(study, op, omega0, blades, MistuningSymmetry::general,
                                             &table, settings);
     // Exact: every torsion mode iterated with full solves and exact aero.
@@ -374,21 +395,11 @@ TEST(Statistics, UnconvergedSamplesInTheResults) {
 // against the plugins in AeroTableReproducesTheAerodynamics; what is
 // checked here is the ranking and the following of the modes).
 TEST(Statistics, AlternatePlusRandomFindsTheLeastStableMode) {
-  const model::Study study = load(kConfig);
-  const OperatingPoint op = *study.operating_point;
-  const int n = study.structure->geometry().blade_count;
-  const double omega0 = 1391.1;
-  const BladeMatrices nominal = study.structure->assemble(op, BladeModification{});
-  const st::AeroTable table(study, nominal, op, n, 0.94 * omega0, 1.06 * omega0, 1e-5);
-  st::SampleSolveSettings settings;
-  settings.modes = analyses::read_mode_settings(study.analysis_parameters);
-  const auto f = st::sample_factors(1, 2, 5, n, st::FactorLaw{st::Distribution::normal, 0.01});
-  std::vector<BladeMatrices> blades;
-  for (int b = 0; b < n; ++b) {
-    BladeModification m;
-    m.property_scale["GJ"] = (b % 2 == 0 ? 1.1 : 0.9) * f[static_cast<std::size_t>(b)];
-    blades.push_back(study.structure->assemble(op, m));
-  }
+  const DesignPointSamples point(0.94, 1.06, 1e-5);
+  const auto& [omega0, study, op, n, table, settings] = point;
+  auto gj = st::sample_factors(1, 2, 5, n, st::FactorLaw{st::Distribution::normal, 0.01});
+  for (std::size_t b = 0; b < gj.size(); ++b) gj[b] *= b % 2 == 0 ? 1.1 : 0.9;
+  const std::vector<BladeMatrices> blades = point.blades(gj);
   const auto fast = st::least_stable_mode(study, op, omega0, blades, MistuningSymmetry::general,
                                           &table, settings);
 

@@ -13,6 +13,7 @@
 
 #include "analyses/analysis.hpp"
 #include "analyses/cascade_modes.hpp"
+#include "analyses/mistuning_design.hpp"
 #include "analyses/modal.hpp"
 #include "analyses/sensitivities.hpp"
 #include "loader/builtin_plugins.hpp"
@@ -22,19 +23,6 @@ using namespace astromic;
 using analyses::BladeParameter;
 
 namespace {
-
-// Any per-blade modifications, with the symmetry the test declares.
-class GivenPattern final : public MistuningPattern {
- public:
-  GivenPattern(std::vector<BladeModification> mods, MistuningSymmetry symmetry)
-      : mods_(std::move(mods)), symmetry_(symmetry) {}
-  std::vector<BladeModification> modifications(int) const override { return mods_; }
-  MistuningSymmetry symmetry() const override { return symmetry_; }
-
- private:
-  std::vector<BladeModification> mods_;
-  MistuningSymmetry symmetry_;
-};
 
 model::Study load_design_point() {
   model::StudyOptions options;
@@ -57,7 +45,7 @@ std::complex<double> mu_nu(std::complex<double> gamma) {
 model::IteratedMode rerun(model::Study& study, const std::vector<BladeModification>& mods,
                           MistuningSymmetry symmetry, double omega0,
                           const CascadeEigenpair& start) {
-  study.mistuning = std::make_shared<GivenPattern>(mods, symmetry);
+  study.mistuning = std::make_shared<analyses::design::DesignPattern>(mods, symmetry);
   const OperatingPoint op = *study.operating_point;
   const model::AssembledCascade cascade = model::assemble_cascade(study, op);
   model::IterationSettings settings;
@@ -80,7 +68,7 @@ Check against_finite_differences(const std::vector<BladeModification>& base,
                                  const std::vector<BladeParameter>& parameters,
                                  const std::vector<int>& blades, double step, bool richardson) {
   model::Study study = load_design_point();
-  study.mistuning = std::make_shared<GivenPattern>(base, symmetry);
+  study.mistuning = std::make_shared<analyses::design::DesignPattern>(base, symmetry);
   const OperatingPoint op = *study.operating_point;
   const auto settings = analyses::read_mode_settings(study.analysis_parameters);
   const auto r = analyses::cascade_modes(study, op, settings);
@@ -227,81 +215,4 @@ TEST(Sensitivities, SecondOrderModelMatchesASmallRandomZeroMeanPattern) {
   for (auto& x : d) x -= mean;
   const auto c = second_order_cases({d}, {MistuningSymmetry::general});
   EXPECT_LT(std::abs(c[0].model_mu - c[0].full_mu), 0.05 * std::abs(c[0].full_mu));
-}
-
-namespace {
-
-// The MISER-type cascade of 8 typical sections (tests/framework/configs),
-// which flutters in torsion when tuned, designed by the CLI.
-std::string design_config(const std::string& design) {
-  std::string text =
-      astromic::testing::read_text(std::string(ASTROMIC_TEST_CONFIG_DIR) + "/miser_cascade.toml");
-  const std::string from = "analysis = \"stability\"";
-  text.replace(text.find(from), from.size(), "analysis = \"mistuning_design\"");
-  const std::string section = "[stability]";
-  text.replace(text.find(section), section.size(), "[mistuning_design]\n" + design);
-  return text;
-}
-
-}  // namespace
-
-TEST(MistuningDesign, MaxMarginIsVerifiedAndNeverWorseThanAlternate) {
-  const auto dir = astromic::testing::fresh_dir("design_a");
-  astromic::testing::write_text(
-      dir / "design.toml",
-      design_config(
-          "problem = \"max_margin\"\nparameter = \"frequency:torsion\"\n"
-          "delta_max = [0.02]\nrandom_starts = 1\nmax_evaluations = 15\nblade_types = 2\n"));
-  const auto run = astromic::testing::run_cli("run design.toml -o out", dir);
-  ASSERT_EQ(run.exit_code, 0) << run.err;
-  const std::string csv = astromic::testing::read_text(dir / "out" / "design_runs.csv");
-  std::cout << csv;
-  // Every start: the verified run agrees with the optimiser's last value.
-  std::istringstream lines(csv);
-  std::string line;
-  std::getline(lines, line);
-  int starts = 0;
-  double alternate = 0.0, best = 1e300;
-  while (std::getline(lines, line)) {
-    std::vector<std::string> f;
-    std::stringstream cells(line);
-    for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
-    ASSERT_GE(f.size(), 9u);
-    if (f[8] == "discrete") {  // the best design with 2 blade types, verified
-      EXPECT_LT(std::stod(f[3]), std::stod(f[4]) + 1e-12);
-      continue;
-    }
-    const double optimiser = std::stod(f[2]), verified = std::stod(f[3]);
-    alternate = std::stod(f[4]);
-    EXPECT_NEAR(optimiser, verified, 1e-6);
-    best = std::min(best, verified);
-    ++starts;
-  }
-  EXPECT_EQ(starts, 2);
-  EXPECT_LE(best, alternate + 1e-12) << "the optimum is never worse than alternate +-delta_max";
-  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "pattern_dmax_2.csv"));
-  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "pattern_dmax_2_types_2.csv"));
-}
-
-TEST(MistuningDesign, MinMistuningMeetsTheMarginWithLessThanTheAlternateBound) {
-  const auto dir = astromic::testing::fresh_dir("design_b");
-  astromic::testing::write_text(
-      dir / "design.toml",
-      design_config("problem = \"min_mistuning\"\nparameter = \"frequency:torsion\"\n"
-                    "delta_max = [0.1]\nmargin = 1e-3\nrandom_starts = 0\nmax_evaluations = 20\n"));
-  const auto run = astromic::testing::run_cli("run design.toml -o out", dir);
-  ASSERT_EQ(run.exit_code, 0) << run.err;
-  const std::string csv = astromic::testing::read_text(dir / "out" / "design_runs.csv");
-  std::cout << csv;
-  std::istringstream lines(csv);
-  std::string line;
-  std::getline(lines, line);
-  std::getline(lines, line);
-  std::vector<std::string> f;
-  std::stringstream cells(line);
-  for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
-  ASSERT_GE(f.size(), 6u);
-  EXPECT_LE(std::stod(f[3]), -1e-3 + 1e-6) << "verified: every mode meets the margin";
-  EXPECT_LT(std::stod(f[5]), 0.1) << "smaller than the bound";
-  EXPECT_GT(std::stod(f[5]), 0.0);
 }

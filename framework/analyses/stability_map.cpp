@@ -1,10 +1,13 @@
 #include "analyses/stability_map.hpp"
 
 #include <algorithm>
+#include <array>
 #include <boost/math/tools/toms748_solve.hpp>
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <iomanip>
+#include <iostream>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -103,8 +106,12 @@ LineMap map_line(const model::Study& study, const LineSpec& spec,
   const std::function<MapSample(double)> evaluate_at = [&](double x) {
     return evaluate_phases(x, {});
   };
+  int* counter = &map.counts.jump_pairs;
   auto sample = [&](double x) -> const MapSample& {
-    return sample_once(samples, map.evaluations, spec, x, evaluate_at);
+    const int before = map.evaluations;
+    const MapSample& s = sample_once(samples, map.evaluations, spec, x, evaluate_at);
+    *counter += map.evaluations - before;
+    return s;
   };
   auto side = [&](double x) { return 0.25 * tolerance_at(spec, x); };
 
@@ -120,6 +127,7 @@ LineMap map_line(const model::Study& study, const LineSpec& spec,
   for (const auto& b : breakpoints)
     if (b.mach_limit == 1.0 && b.x > spec.lo && b.x < spec.hi)
       for (double x : {b.x - side(b.x), b.x + side(b.x)}) sample(x);
+  counter = &map.counts.scan;
   for (int i = 0; i < spec.scan_points; ++i) {
     const double x = spec.lo + (spec.hi - spec.lo) * i / (spec.scan_points - 1);
     bool near_jump = false;
@@ -201,25 +209,33 @@ LineMap map_line(const model::Study& study, const LineSpec& spec,
           return true;
     return false;
   };
-  std::vector<Breakpoint> resonances;
+  std::vector<Breakpoint> resonances, unplaced;
   for (const Breakpoint& b : all_resonances) {
-    if (b.x <= spec.lo || b.x >= spec.hi) continue;
     if (share[static_cast<std::size_t>(b.strip)] < 0.1 * top_share) continue;
-    if (!near_least_stable(b)) continue;
-    resonances.push_back(b);
+    if (b.x <= spec.lo || b.x >= spec.hi || !near_least_stable(b))
+      unplaced.push_back(b);
+    else
+      resonances.push_back(b);
   }
   for (Breakpoint& b : resonances) {
     // One correction with the frequency of the phase's own mode, when the
     // samples beside the breakpoint report it.
     const double own = phase_mode_frequency(study, spec, b.x, b.phase_index, settings);
-    if (own <= 0.0) continue;
+    ++map.counts.placement_solves;
+    if (own <= 0.0) {
+      unplaced.push_back(b);  // where it stays is known only to the reach
+      continue;
+    }
     const double reach = 0.02 * std::abs(spec.hi - spec.lo);
     const auto moved = resonance_breakpoints(study, spec, settings, 1.0, b.x - reach, b.x + reach,
                                              b.phase_index, own);
     double best = 1e300;
     for (const auto& c : moved)
       if (c.strip == b.strip && std::abs(c.x - b.x) < std::abs(best - b.x)) best = c.x;
-    if (best > 1e299) continue;
+    if (best > 1e299) {
+      unplaced.push_back(b);
+      continue;
+    }
     b.x = best;
     b.frequency_hz = own / (2.0 * std::numbers::pi);
   }
@@ -242,9 +258,33 @@ LineMap map_line(const model::Study& study, const LineSpec& spec,
       selection.resonances.push_back(b);
   selection.resonances.insert(selection.resonances.end(), resonances.begin(), resonances.end());
   selection.resonance_reach = 0.02 * std::abs(spec.hi - spec.lo);
+  selection.blocks_smooth = symmetry != MistuningSymmetry::general &&
+                            !(symmetry == MistuningSymmetry::alternate && blades % 2 != 0);
+  selection.unplaced_resonances = std::move(unplaced);
   const int used = map.evaluations;
-  return map_samples(spec, breakpoints, blades, evaluate_phases, std::move(samples), used,
-                     selection);
+  const MapSampleCounts before = map.counts;
+  LineMap out =
+      map_samples(spec, breakpoints, blades, evaluate_phases, std::move(samples), used, selection);
+  out.counts.scan += before.scan;
+  out.counts.jump_pairs += before.jump_pairs;
+  out.counts.placement_solves += before.placement_solves;
+  if (std::getenv("ASTROMIC_MAP_COUNTS")) {
+    const MapSampleCounts& c = out.counts;
+    std::ostringstream os;
+    os << "map_counts fixed=" << spec.fixed << " samples=" << out.evaluations << " scan=" << c.scan
+       << " jump_pairs=" << c.jump_pairs << " resonance_pairs=" << c.resonance_pairs
+       << " root_brackets=" << c.root_brackets << "/" << c.root_bracket_samples
+       << " jump_brackets=" << c.jump_brackets << "/" << c.jump_bracket_samples
+       << " curvature_bisections=" << c.curvature_bisections
+       << " resonance_bisections=" << c.resonance_bisections
+       << " reselect_solves=" << c.reselect_solves << " placement_solves=" << c.placement_solves
+       << " resonances="
+       << std::count_if(breakpoints.begin(), breakpoints.end(),
+                        [](const Breakpoint& b) { return b.kind == Breakpoint::Kind::resonance; })
+       << "\n";
+    std::cerr << os.str();
+  }
+  return out;
 }
 
 std::vector<int> select_phases(double x, const MapSample& a, const MapSample& b,
@@ -404,12 +444,18 @@ LineMap map_samples(const LineSpec& spec, const std::vector<Breakpoint>& breakpo
       phases.insert(phases.end(), more.begin(), more.end());
       std::sort(phases.begin(), phases.end());
       phases.erase(std::unique(phases.begin(), phases.end()), phases.end());
+      ++map.counts.reselect_solves;
       if (phases.size() == n) break;
     }
     return evaluate_phases(x, {});
   };
+  int uncounted = 0;
+  int* counter = &uncounted;  // the category the next new sample counts in
   auto sample = [&](double x) -> const MapSample& {
-    return sample_once(samples, map.evaluations, spec, x, evaluate_at);
+    const int before = map.evaluations;
+    const MapSample& s = sample_once(samples, map.evaluations, spec, x, evaluate_at);
+    *counter += map.evaluations - before;
+    return s;
   };
   auto side = [&](double x) { return 0.25 * tolerance_at(spec, x); };
 
@@ -433,10 +479,12 @@ LineMap map_samples(const LineSpec& spec, const std::vector<Breakpoint>& breakpo
   std::sort(cuts.begin(), cuts.end());
   // (The same samples in any order: the jump pairs and the scan first, in
   // full; then the resonance pairs, which may be selective.)
+  counter = &map.counts.jump_pairs;
   for (double c : jumps)
     if (c > spec.lo && c < spec.hi)
       for (double x : {c - side(c), c + side(c)})
         if (x >= spec.lo && x <= spec.hi) sample(x);
+  counter = &map.counts.scan;
   for (int i = 0; i < spec.scan_points; ++i) {
     const double x = spec.lo + (spec.hi - spec.lo) * i / (spec.scan_points - 1);
     bool near_cut = false;
@@ -444,6 +492,7 @@ LineMap map_samples(const LineSpec& spec, const std::vector<Breakpoint>& breakpo
     if (!near_cut) sample(x);
   }
   selecting = true;
+  counter = &map.counts.resonance_pairs;
   for (double c : paired)
     for (double x : {c - side(c), c + side(c)})
       if (x >= spec.lo && x <= spec.hi) sample(x);
@@ -473,6 +522,79 @@ LineMap map_samples(const LineSpec& spec, const std::vector<Breakpoint>& breakpo
   // continuous (a kink), the one-sided curvatures and the change of slope
   // across it bound it instead. Otherwise the pair is bisected.
   const double floor = spec.mu_floor;
+  // An unstable pair that the least stable mu_bar cannot certify (a
+  // resonance of some block near it, no triple) is still certain when one
+  // block stays unstable throughout: the least stable mu_bar is the largest
+  // of the blocks', and a block's own mu_bar is smooth where none of its
+  // resonances is near (its aerodynamics are those of its own phases), so
+  // its values at the two samples, with the curvature of its own triples,
+  // bound it from below exactly as the map's error control bounds mu_bar.
+  const int block_count = selection.paired && blades % 2 == 0 ? blades / 2 : blades;
+  auto block_of = [&](int r) { return block_count == blades ? r : r % block_count; };
+  // The block's largest exact mu_bar among a sample's ranked modes (NaN: none).
+  auto block_value = [&](const MapSample& s, int q) {
+    double v = std::nan("");
+    for (const CascadeMode& m : s.least_stable)
+      if (block_of(m.summary.ibpa_index) == q && !(m.summary.mu_bar <= v)) v = m.summary.mu_bar;
+    return v;
+  };
+  // No resonance of block q within its placement accuracy of [lo, hi]: a
+  // breakpoint's within the 4 tolerances where mu_bar is not smooth, any
+  // other within resonance_reach.
+  auto block_smooth_on = [&](int q, double lo, double hi) {
+    if (breaks_between(lo, hi)) return false;
+    for (const Breakpoint& bp : breakpoints)
+      if (bp.kind == Breakpoint::Kind::resonance && block_of(bp.phase_index) == q &&
+          bp.x > lo - 4.0 * tolerance_at(spec, bp.x) && bp.x < hi + 4.0 * tolerance_at(spec, bp.x))
+        return false;
+    for (const Breakpoint& bp : selection.unplaced_resonances)
+      if (block_of(bp.phase_index) == q && bp.x > lo - selection.resonance_reach &&
+          bp.x < hi + selection.resonance_reach)
+        return false;
+    return true;
+  };
+  auto held_by_smooth_block = [&](const std::vector<double>& xs, std::size_t i) {
+    if (!selection.blocks_smooth) return false;
+    const MapSample &sa = samples.at(xs[i]), &sb = samples.at(xs[i + 1]);
+    const double h = sb.x - sa.x;
+    // Triples reaching at least h beyond the pair, so that the sample error
+    // over a short step does not pose as curvature.
+    const MapSample* before = nullptr;
+    for (std::size_t j = i; j-- > 0;)
+      if (xs[j] <= sa.x - h) {
+        before = &samples.at(xs[j]);
+        break;
+      }
+    const MapSample* after = nullptr;
+    for (std::size_t j = i + 2; j < xs.size(); ++j)
+      if (xs[j] >= sb.x + h) {
+        after = &samples.at(xs[j]);
+        break;
+      }
+    std::vector<int> tried;
+    for (const CascadeMode& m : sa.least_stable) {
+      const int q = block_of(m.summary.ibpa_index);
+      if (std::find(tried.begin(), tried.end(), q) != tried.end()) continue;
+      tried.push_back(q);
+      const double ya = block_value(sa, q), yb = block_value(sb, q);
+      if (!(ya > 0.0 && yb > 0.0) || !block_smooth_on(q, sa.x, sb.x)) continue;
+      double c = -1.0;
+      for (const auto& [p0, p1, p2] : {std::array<const MapSample*, 3>{before, &sa, &sb},
+                                       std::array<const MapSample*, 3>{&sa, &sb, after}}) {
+        if (!p0 || !p2 || !block_smooth_on(q, p0->x, p2->x)) continue;
+        const double y0 = block_value(*p0, q), y1 = block_value(*p1, q), y2 = block_value(*p2, q);
+        if (!std::isfinite(y0) || !std::isfinite(y2)) continue;
+        const double h1 = p1->x - p0->x, h2 = p2->x - p1->x;
+        const double dd = 2.0 * ((y2 - y1) / h2 - (y1 - y0) / h1) / (h1 + h2);
+        const double noise = 8.0 * floor / (std::min(h1, h2) * (h1 + h2));
+        c = std::max(c, std::min(h1, h2) < 0.25 * std::max(h1, h2)
+                            ? std::abs(dd)
+                            : std::max(0.0, std::abs(dd) - noise));
+      }
+      if (c >= 0.0 && sign_certain(ya, yb, h, 2.0 * c, floor)) return true;
+    }
+    return false;
+  };
   for (bool changed = true; changed;) {
     changed = false;
     std::vector<double> xs;
@@ -506,6 +628,7 @@ LineMap map_samples(const LineSpec& spec, const std::vector<Breakpoint>& breakpo
       return (mu(u + 1) - mu(u)) / (xs[u + 1] - xs[u]);
     };
     std::vector<double> bisect;
+    std::vector<bool> bisect_near;
     for (std::size_t i = 0; i + 1 < xs.size(); ++i) {
       const double a = xs[i], b = xs[i + 1], fa = mu(i), fb = mu(i + 1);
       const double tol = tolerance_at(spec, b);
@@ -516,6 +639,9 @@ LineMap map_samples(const LineSpec& spec, const std::vector<Breakpoint>& breakpo
         // mu_bar = 0 counts as stable: the root finder must not stop on it.
         auto signed_mu = [](double v) { return v > 0.0 ? v : std::min(v, -1e-300); };
         const std::size_t before = samples.size();
+        const bool jump = breaks_between(a, b);
+        ++(jump ? map.counts.jump_brackets : map.counts.root_brackets);
+        counter = jump ? &map.counts.jump_bracket_samples : &map.counts.root_bracket_samples;
         boost::math::tools::toms748_solve([&](double x) { return signed_mu(sample(x).mu_bar); }, a,
                                           b, signed_mu(fa), signed_mu(fb), width_ok, iterations);
         if (samples.size() == before) sample(0.5 * (a + b));
@@ -551,10 +677,21 @@ LineMap map_samples(const LineSpec& spec, const std::vector<Breakpoint>& breakpo
         }
       }
       if (c >= 0.0 && sign_certain(fa, fb, b - a, 2.0 * c, floor + kink)) continue;
+      if (fa > 0.0 && held_by_smooth_block(xs, i)) continue;
       bisect.push_back(0.5 * (a + b));
+      bisect_near.push_back(near_resonance(a) || near_resonance(b));
+      if (std::getenv("ASTROMIC_MAP_DEBUG"))
+        std::cerr << "bisect " << spec.fixed << " a=" << a << " b=" << b << " fa=" << fa
+                  << " fb=" << fb << " ra=" << resonance_near(a) << " rb=" << resonance_near(b)
+                  << " seg=" << same_segment(i, i + 1) << " c=" << c
+                  << " ia=" << samples.at(a).critical.summary.ibpa_index
+                  << " ib=" << samples.at(b).critical.summary.ibpa_index << "\n";
     }
     if (changed) continue;
-    for (double x : bisect) {
+    for (std::size_t k = 0; k < bisect.size(); ++k) {
+      const double x = bisect[k];
+      counter =
+          bisect_near[k] ? &map.counts.resonance_bisections : &map.counts.curvature_bisections;
       sample(x);
       changed = true;
     }

@@ -81,8 +81,23 @@ struct UnstableInterval {
   bool unconverged = false;  ///< a sample deciding it had an unconverged mode
 };
 
+/// Where a line's solves went (diagnostics: printed per line to stderr
+/// when ASTROMIC_MAP_COUNTS is set; not part of the byte form).
+struct MapSampleCounts {
+  int scan = 0;             ///< the regular scan
+  int jump_pairs = 0;       ///< the pairs straddling a strip reaching chordwise Mach 1
+  int resonance_pairs = 0;  ///< the pairs straddling a kept resonance
+  int root_brackets = 0, root_bracket_samples = 0;  ///< TOMS 748 on a sign change
+  int jump_brackets = 0, jump_bracket_samples = 0;  ///< the same with a jump inside
+  int curvature_bisections = 0;  ///< same-sign pairs bisected by the error control
+  int resonance_bisections = 0;  ///< the same with an end within 4 tol of a resonance
+  int reselect_solves = 0;       ///< extra solves of the selection's a-posteriori check
+  int placement_solves = 0;      ///< single-mode solves placing a resonance (not samples)
+};
+
 struct LineMap {
   double fixed = 0.0;
+  MapSampleCounts counts;
   std::vector<Breakpoint> breakpoints;
   std::vector<MapSample> samples;  ///< ascending x
   std::vector<UnstableInterval> intervals;
@@ -111,6 +126,16 @@ struct PhaseSelection {
   /// off: a phase with one within reach of [a, b] is always solved.
   std::vector<Breakpoint> resonances;
   double resonance_reach = 0.0;
+  /// Every mode lives on one block (tuned; alternate with N even), so a
+  /// block's mu_bar is smooth wherever no resonance of that block is near,
+  /// whatever the other blocks do: an unstable pair is then certain when
+  /// one block's own mode stays above zero between its samples
+  /// (docs/theory/flutter-boundary.md). Independent of `enabled`.
+  bool blocks_smooth = false;
+  /// The resonances of `resonances` that are not breakpoints: placed only
+  /// to within resonance_reach (a breakpoint's is placed at its own mode's
+  /// frequency, to the tolerance).
+  std::vector<Breakpoint> unplaced_resonances;
 };
 
 /// Steps after the breakpoints, for any mu_bar(x): the initial samples

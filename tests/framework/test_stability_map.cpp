@@ -477,3 +477,117 @@ TEST(StabilityMapSelective, CascadeSegmentGivesTheSameIntervals) {
 }
 
 }  // namespace
+
+// An unstable pair is certain when one block's own mode stays above zero
+// between its samples and none of that block's resonances is near
+// (PhaseSelection::blocks_smooth). Phase 2 is unstable from a smooth onset
+// at 480 to the end of [400, 650]; phase 6 has resonance spikes at 500,
+// 520, 540 and 560 (breakpoints) rising from 2e-3 below zero to 4e-3 above,
+// so the least stable mode switches between the two at every resonance
+// pair and the least stable mu_bar alone cannot certify the pairs between
+// them. Optionally phase 2 has a notch to 2e-3 below zero at 530, half-width
+// 2, at a resonance of its own that is either a breakpoint or only known to
+// within a reach of 5 (placed at 528).
+constexpr double kHeldOnset = 480.0, kNotch = 530.0;
+
+double held_mu(int r, double x, bool notch) {
+  if (r == 2) {
+    const double smooth = std::min(1e-3, 5e-5 * (x - kHeldOnset));
+    return smooth - (notch ? 3e-3 * std::max(0.0, 1.0 - std::abs(x - kNotch) / 2.0) : 0.0);
+  }
+  double spike = -2e-3;
+  for (double c : {500.0, 520.0, 540.0, 560.0})
+    spike = std::max(spike, -2e-3 + 6e-3 * std::max(0.0, 1.0 - std::abs(x - c) / 0.6));
+  return spike;
+}
+
+MapSample held_sample(double x, bool notch) {
+  MapSample s;
+  s.x = x;
+  std::vector<analyses::CascadeMode> modes;
+  for (int r : {2, 6}) {
+    analyses::CascadeMode m;
+    m.summary.mu_bar = held_mu(r, x, notch);
+    m.summary.ibpa_index = r;
+    modes.push_back(m);
+  }
+  if (modes[1].summary.mu_bar > modes[0].summary.mu_bar) std::swap(modes[0], modes[1]);
+  s.critical = modes.front();
+  s.mu_bar = s.critical.summary.mu_bar;
+  s.least_stable = modes;
+  s.strip_models = {"m"};
+  s.strip_span = {1.0};
+  return s;
+}
+
+std::vector<Breakpoint> held_resonances(bool notch_breakpoint) {
+  std::vector<Breakpoint> out;
+  for (double c : {500.0, 520.0, 540.0, 560.0}) {
+    Breakpoint b;
+    b.kind = Breakpoint::Kind::resonance;
+    b.x = c;
+    b.phase_index = 6;
+    out.push_back(b);
+  }
+  if (notch_breakpoint) {
+    Breakpoint b;
+    b.kind = Breakpoint::Kind::resonance;
+    b.x = kNotch;
+    b.phase_index = 2;
+    out.push_back(b);
+    std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.x < b.x; });
+  }
+  return out;
+}
+
+TEST(StabilityMapHeldPair, ASmoothUnstableBlockCertifiesThePairsBetweenResonances) {
+  for (int scan : {6, 20}) {
+    const LineSpec spec = line(scan);
+    const auto evaluate = [](double x, const std::vector<int>&) { return held_sample(x, false); };
+    PhaseSelection smooth;
+    smooth.blocks_smooth = true;
+    const LineMap with =
+        analyses::map_samples(spec, held_resonances(false), kPhases, evaluate, {}, 0, smooth);
+    const LineMap without = analyses::map_samples(spec, held_resonances(false), kPhases, evaluate,
+                                                  {}, 0, PhaseSelection{});
+    // One sustained interval from phase 2's onset, the same either way.
+    for (const LineMap* m : {&with, &without}) {
+      ASSERT_EQ(m->intervals.size(), 1u) << "scan " << scan;
+      EXPECT_NEAR(m->intervals[0].start, kHeldOnset, 1e-3 * kHeldOnset) << "scan " << scan;
+      EXPECT_EQ(m->intervals[0].end_kind, "range_end");
+      EXPECT_TRUE(m->intervals[0].sustained);
+    }
+    // Without the rule every pair between two resonance pairs is bisected
+    // down to the tolerance; with it they are final at once.
+    EXPECT_LT(with.evaluations, without.evaluations - 20) << "scan " << scan;
+  }
+}
+
+TEST(StabilityMapHeldPair, ANotchAtTheHoldingBlocksOwnResonanceIsFound) {
+  for (int scan : {6, 20})
+    for (bool breakpoint : {true, false}) {
+      // (With 20 scan points a scan sample lands beside the notch and the
+      // least stable mu_bar's own triples step over an unplaced one: the
+      // map's blind spot for a resonance it does not know, not this rule's.)
+      if (scan == 20 && !breakpoint) continue;
+      const LineSpec spec = line(scan);
+      const auto evaluate = [](double x, const std::vector<int>&) { return held_sample(x, true); };
+      PhaseSelection smooth;
+      smooth.blocks_smooth = true;
+      if (!breakpoint) {
+        Breakpoint b;
+        b.kind = Breakpoint::Kind::resonance;
+        b.x = kNotch - 2.0;  // placed only to within the reach
+        b.phase_index = 2;
+        smooth.unplaced_resonances = {b};
+        smooth.resonance_reach = 5.0;
+      }
+      const LineMap map = analyses::map_samples(spec, held_resonances(breakpoint), kPhases,
+                                                evaluate, {}, 0, smooth);
+      // Phase 2 dips below zero over (528.67, 531.33): two intervals, the
+      // first ending and the second starting at the notch's roots.
+      ASSERT_EQ(map.intervals.size(), 2u) << "scan " << scan << ", breakpoint " << breakpoint;
+      EXPECT_NEAR(map.intervals[0].end, kNotch - 4.0 / 3.0, 1e-3 * kNotch);
+      EXPECT_NEAR(map.intervals[1].start, kNotch + 4.0 / 3.0, 1e-3 * kNotch);
+    }
+}

@@ -680,12 +680,6 @@ LineMap map_samples(const LineSpec& spec, const std::vector<Breakpoint>& breakpo
       if (fa > 0.0 && held_by_smooth_block(xs, i)) continue;
       bisect.push_back(0.5 * (a + b));
       bisect_near.push_back(near_resonance(a) || near_resonance(b));
-      if (std::getenv("ASTROMIC_MAP_DEBUG"))
-        std::cerr << "bisect " << spec.fixed << " a=" << a << " b=" << b << " fa=" << fa
-                  << " fb=" << fb << " ra=" << resonance_near(a) << " rb=" << resonance_near(b)
-                  << " seg=" << same_segment(i, i + 1) << " c=" << c
-                  << " ia=" << samples.at(a).critical.summary.ibpa_index
-                  << " ib=" << samples.at(b).critical.summary.ibpa_index << "\n";
     }
     if (changed) continue;
     for (std::size_t k = 0; k < bisect.size(); ++k) {

@@ -251,8 +251,12 @@ struct SigmaFree {
   std::vector<double> far_w;  // 2 u^2 - 1 of those pairs
   // The contour built without cascade poles, which serves every phase whose
   // poles keep clear of it, and e^{s_n r_c} at its nodes (rows: samples r_c);
-  // made when a phase first uses them.
+  // the contour made when a phase first uses it, the table when a second
+  // phase does (the first takes the table's products without storing it:
+  // a strip evaluated at one phase, as in a frequency iteration, never pays
+  // for the table's stores and reads).
   std::optional<FarContour> generic;
+  int generic_phases = 0;  // phases that used the shared contour so far
   Eigen::MatrixXcd far_exp;
 };
 
@@ -578,11 +582,15 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
     const bool serves = res.share_contour && generic_contour_serves(g, *parts->generic, poles);
     if (serves || (res.share_contour && corrected &&
                    pole_corrections(g, *parts->generic, poles, correction))) {
-      if (parts->far_exp.size() == 0) parts->far_exp = exponential_table(*parts->generic, rc);
       phase_weights(*parts->generic, g.sigma, weights);
-      numerics::complex_multiply(nc, 1, static_cast<int>(weights.size()), 1.0,
-                                 parts->far_exp.data(), nc, weights.data(),
-                                 static_cast<int>(weights.size()), false, kc.data(), nc);
+      if (parts->generic_phases++ == 0) {
+        kc = exponential_table_times(*parts->generic, rc, weights);
+      } else {
+        if (parts->far_exp.size() == 0) parts->far_exp = exponential_table(*parts->generic, rc);
+        numerics::complex_multiply(nc, 1, static_cast<int>(weights.size()), 1.0,
+                                   parts->far_exp.data(), nc, weights.data(),
+                                   static_cast<int>(weights.size()), false, kc.data(), nc);
+      }
       if (!serves)
         for (std::size_t q = 0; q < poles.size(); ++q)
           for (int c = 0; c < nc; ++c) kc[c] += correction[q] * exp_finite(poles[q] * rc[c]);

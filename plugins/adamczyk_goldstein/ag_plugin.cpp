@@ -50,7 +50,7 @@ const astromic::PluginEntry& adamczyk_goldstein_entry() {
           astromic::PluginDescriptor{
               .name = "adamczyk_goldstein",
               .kind = astromic::PluginKind::aero_model,
-              .version = "1.7.0",
+              .version = "1.8.0",
               .description = "Supersonic flat-plate cascade with subsonic leading-edge locus "
                              "(Adamczyk & Goldstein 1978 problem), Mach-wedge integral equations. "
                              "Domain: 1 < mach <= 5, axial mach = mach cos(stagger) <= 0.99, "

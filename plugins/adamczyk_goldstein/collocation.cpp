@@ -223,6 +223,33 @@ Eigen::MatrixXcd pressure_matrix(const CascadeGeometry& g, const Mesh& mesh) {
   return to_p / g.beta;
 }
 
+// The far kernel's parts that depend on neither the phase nor the blade
+// mesh: its Chebyshev sample points and the pole-free contour with its
+// exponential table. The rungs of the ladder with the same contour nodes
+// share them, and the far-kernel samples of the phase last computed (a
+// case's rungs follow each other on one thread), so that a second rung with
+// the first one's contour adds no contour work.
+struct FarParts {
+  // Sample points r_c on [-2, 2]; cos(m theta_c), which give the Chebyshev
+  // series from the samples.
+  std::vector<double> far_r;
+  Eigen::MatrixXd far_cos;
+  // The contour built without cascade poles, which serves every phase whose
+  // poles keep clear of it, and e^{s_n r_c} at its nodes (rows: samples r_c):
+  // the contour made when a phase first uses it, the table when a second
+  // phase does (the first takes the table's products without storing it:
+  // a strip evaluated at one phase, as in a frequency iteration, never pays
+  // for the table's stores and reads).
+  std::optional<FarContour> generic;
+  int generic_phases = 0;  // phases that used the shared contour so far
+  Eigen::MatrixXcd far_exp;
+  // K_far(r_c) of the last phase computed (every route gives the same bits
+  // for the same phase, so reusing them changes no result).
+  bool has_last = false;
+  double last_sigma = 0.0;
+  Eigen::VectorXcd last_kc;
+};
+
 // Everything of one solve that does not depend on the interblade phase: the
 // mesh, the pressure matrix, and per blade image its influence matrix (wake
 // response included). The 28 phases of a strip share it.
@@ -243,27 +270,16 @@ struct SigmaFree {
   };
   std::vector<Image> images;
   Eigen::MatrixXcd response;  // sheet downwash at all nodes per unit blade pressure
-  // Far kernel (contour only): sample points r_c on [-2, 2]; w_j K_far(x_i - x_j)
-  // is its Chebyshev series summed at each node pair.
-  std::vector<double> far_r;
-  Eigen::MatrixXd far_cos;    // cos(m theta_c): Chebyshev series from the samples
+  // Far kernel (contour only): w_j K_far(x_i - x_j) is its Chebyshev series
+  // summed at each node pair.
+  std::shared_ptr<FarParts> far;
   std::vector<double> far_u;  // (x_i - x_j) / 2 for the pairs i >= j, column by column
   std::vector<double> far_w;  // 2 u^2 - 1 of those pairs
-  // The contour built without cascade poles, which serves every phase whose
-  // poles keep clear of it, and e^{s_n r_c} at its nodes (rows: samples r_c);
-  // the contour made when a phase first uses it, the table when a second
-  // phase does (the first takes the table's products without storing it:
-  // a strip evaluated at one phase, as in a frequency iteration, never pays
-  // for the table's stores and reads).
-  std::optional<FarContour> generic;
-  int generic_phases = 0;  // phases that used the shared contour so far
-  Eigen::MatrixXcd far_exp;
 };
 
 // Chebyshev points of [-2, 2] (the far kernel's samples), the cosines that
 // give its Chebyshev series from them, and every node pair's (x_i - x_j) / 2.
-void far_kernel_samples(const Mesh& mesh, int nc, SigmaFree& out) {
-  const int nb = mesh.n_blade();
+void far_kernel_samples(int nc, FarParts& out) {
   out.far_r.resize(nc);
   out.far_cos.resize(nc, nc);
   // cos(m theta_c) = cos(pi j / (2 nc)) with j = m (2c + 1) mod 4 nc: 4 nc
@@ -276,6 +292,10 @@ void far_kernel_samples(const Mesh& mesh, int nc, SigmaFree& out) {
   }
   for (int c = 0; c < nc / 2; ++c) out.far_r[nc - 1 - c] = -out.far_r[c];
   if (nc % 2 == 1) out.far_r[nc / 2] = 0.0;
+}
+
+void node_pairs(const Mesh& mesh, SigmaFree& out) {
+  const int nb = mesh.n_blade();
   out.far_u.clear();
   for (int j = 0; j < nb; ++j)
     for (int i = j; i < nb; ++i) out.far_u.push_back(0.5 * (mesh.x(i) - mesh.x(j)));
@@ -295,7 +315,7 @@ void far_kernel_samples(const Mesh& mesh, int nc, SigmaFree& out) {
 void far_kernel_by_series(const SigmaFree& parts, const Mesh& mesh, const Eigen::VectorXcd& kc,
                           Eigen::MatrixXcd& system) {
   const int nc = static_cast<int>(kc.size());
-  const Eigen::VectorXcd a = parts.far_cos * kc * (2.0 / nc);  // a_0 doubled here
+  const Eigen::VectorXcd a = parts.far->far_cos * kc * (2.0 / nc);  // a_0 doubled here
   const std::size_t pairs = parts.far_u.size();
   thread_local std::vector<double> a_re, a_im, even_re, even_im, odd_re, odd_im;
   a_re.resize(nc);
@@ -344,6 +364,26 @@ Eigen::MatrixXcd block_lower_inverse(const Eigen::MatrixXcd& to_p, int p) {
   return inverse;
 }
 
+// Per-thread cache of the far parts (a few strips x rungs).
+std::shared_ptr<FarParts> far_parts(const CascadeGeometry& g, const Resolution& res) {
+  struct Entry {
+    std::array<double, 7> key;
+    std::shared_ptr<FarParts> value;
+  };
+  thread_local std::vector<Entry> cache;
+  // Everything the sample points and the pole-free contour depend on.
+  const std::array<double, 7> key = {
+      g.mach, g.k, g.e, g.d, res.far_decay, double(res.contour_nodes), double(res.share_contour)};
+  for (const Entry& e : cache)
+    if (e.key == key) return e.value;
+  auto value = std::make_shared<FarParts>();
+  far_kernel_samples(far_kernel_points(g, res), *value);
+  constexpr std::size_t kEntries = 8;
+  if (cache.size() >= kEntries) cache.erase(cache.begin());
+  cache.push_back({key, value});
+  return value;
+}
+
 std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Resolution& res,
                                             bool isolated) {
   const double h = scaled_panel_length(g, res.max_panel_length);
@@ -370,7 +410,10 @@ std::shared_ptr<SigmaFree> build_sigma_free(const CascadeGeometry& g, const Reso
   out->to_p = pressure_matrix(g, mesh);
   if (isolated) return out;
   out->from_p = block_lower_inverse(out->to_p, p);
-  if (contour) far_kernel_samples(mesh, far_kernel_points(g, res), *out);
+  if (contour) {
+    out->far = far_parts(g, res);
+    node_pairs(mesh, *out);
+  }
 
   // Wake: a_j + int_0^{x_j} a H(x_j - xi) dxi = 0, marched panel by panel.
   Eigen::MatrixXcd all(nt, nb);  // node values in terms of blade unknowns
@@ -523,6 +566,43 @@ std::shared_ptr<SigmaFree> sigma_free(const CascadeGeometry& g, const Resolution
   return value;
 }
 
+// K_far(r_c) at the far parts' sample points for the phase g.sigma: from the
+// pole-free contour (with one closed-form term per cascade pole where they
+// are needed), or from the phase's own contour.
+Eigen::VectorXcd far_kernel_at_samples(const CascadeGeometry& g, const Resolution& res,
+                                       FarParts& far) {
+  const std::vector<double>& rc = far.far_r;
+  const int nc = static_cast<int>(rc.size());
+  const std::vector<Complex> poles = cascade_poles(g);
+  const bool corrected = g.lambda <= kCorrectedLambda;
+  if (res.share_contour && !far.generic)
+    far.generic = far_contour(g, res, {}, corrected ? kSharedEpsFraction : 0.5);
+  std::vector<Complex> weights;
+  Eigen::VectorXcd kc(nc);
+  std::vector<Complex> correction;
+  const bool serves = res.share_contour && generic_contour_serves(g, *far.generic, poles);
+  if (serves ||
+      (res.share_contour && corrected && pole_corrections(g, *far.generic, poles, correction))) {
+    phase_weights(*far.generic, g.sigma, weights);
+    if (far.generic_phases++ == 0) {
+      kc = exponential_table_times(*far.generic, rc, weights);
+    } else {
+      if (far.far_exp.size() == 0) far.far_exp = exponential_table(*far.generic, rc);
+      numerics::complex_multiply(nc, 1, static_cast<int>(weights.size()), 1.0, far.far_exp.data(),
+                                 nc, weights.data(), static_cast<int>(weights.size()), false,
+                                 kc.data(), nc);
+    }
+    if (!serves)
+      for (std::size_t q = 0; q < poles.size(); ++q)
+        for (int c = 0; c < nc; ++c) kc[c] += correction[q] * exp_finite(poles[q] * rc[c]);
+  } else {
+    const FarContour own = far_contour(g, res, poles);
+    phase_weights(own, g.sigma, weights);
+    kc = exponential_sums(own, weights, rc);
+  }
+  return kc;
+}
+
 struct Discrete {
   std::shared_ptr<SigmaFree> parts;
   Eigen::VectorXcd p_plunge, p_pitch;  // own upper-surface pressure at the blade nodes
@@ -570,35 +650,13 @@ Discrete solve(const CascadeGeometry& g, const Resolution& res, bool isolated) {
     // The far kernel K_far(r), r = x - xi in [-2, 2], is analytic there (the
     // far images' Mach lines strike upstream of r = -2 - rate): sampled at
     // Chebyshev points, interpolated to the node pairs by the cached weights.
-    const std::vector<double>& rc = parts->far_r;
-    const int nc = static_cast<int>(rc.size());
-    const std::vector<Complex> poles = cascade_poles(g);
-    const bool corrected = g.lambda <= kCorrectedLambda;
-    if (res.share_contour && !parts->generic)
-      parts->generic = far_contour(g, res, {}, corrected ? kSharedEpsFraction : 0.5);
-    std::vector<Complex> weights;
-    Eigen::VectorXcd kc(nc);
-    std::vector<Complex> correction;
-    const bool serves = res.share_contour && generic_contour_serves(g, *parts->generic, poles);
-    if (serves || (res.share_contour && corrected &&
-                   pole_corrections(g, *parts->generic, poles, correction))) {
-      phase_weights(*parts->generic, g.sigma, weights);
-      if (parts->generic_phases++ == 0) {
-        kc = exponential_table_times(*parts->generic, rc, weights);
-      } else {
-        if (parts->far_exp.size() == 0) parts->far_exp = exponential_table(*parts->generic, rc);
-        numerics::complex_multiply(nc, 1, static_cast<int>(weights.size()), 1.0,
-                                   parts->far_exp.data(), nc, weights.data(),
-                                   static_cast<int>(weights.size()), false, kc.data(), nc);
-      }
-      if (!serves)
-        for (std::size_t q = 0; q < poles.size(); ++q)
-          for (int c = 0; c < nc; ++c) kc[c] += correction[q] * exp_finite(poles[q] * rc[c]);
-    } else {
-      const FarContour own = far_contour(g, res, poles);
-      phase_weights(own, g.sigma, weights);
-      kc = exponential_sums(own, weights, rc);
+    FarParts& far = *parts->far;
+    if (!far.has_last || far.last_sigma != g.sigma) {
+      far.last_kc = far_kernel_at_samples(g, res, far);
+      far.last_sigma = g.sigma;
+      far.has_last = true;
     }
+    const Eigen::VectorXcd& kc = far.last_kc;
     far_kernel_by_series(*parts, mesh, kc, system);
   }
   Eigen::MatrixXcd rhs(nb, 2);

@@ -163,7 +163,15 @@ AeroCoefficients SupersonicCascade::evaluate(const AeroCase& c) const {
     }
     return out;
   };
-  AeroCoefficients prev = at(kLadder[0]);
+  // The first rung on the second one's contour (the far parts, and a
+  // phase's far-kernel samples, are then computed once for both), where the
+  // contour's error is far below the tolerance: its allowance is added to
+  // the estimate instead of a contour difference.
+  const bool share_contour =
+      !options_.screening && tol >= kSharedContourTolerance && margin >= kNearResonanceMargin;
+  Rung first = kLadder[0];
+  if (share_contour) first.contour = kLadder[1].contour;
+  AeroCoefficients prev = at(first);
   AeroCoefficients cur = prev;
   double err = 1e300;
   bool converged = false;
@@ -174,6 +182,7 @@ AeroCoefficients SupersonicCascade::evaluate(const AeroCase& c) const {
   for (std::size_t i = 1; i < std::size(kLadder) && !converged; ++i) {
     cur = at(kLadder[i]);
     err = max_abs_diff(cur, prev);
+    if (i == 1 && share_contour) err += kContourAllowance * std::max(1.0, max_abs(cur));
     converged = err <= tol * std::max(1.0, max_abs(cur));
     prev = cur;
   }

@@ -103,6 +103,15 @@ class SupersonicCascade {
   /// for minutes (high k near M = 1 asks for thousands of nodes).
   static constexpr int kMaxBladeNodes = 600;
   static constexpr int kMaxMeshNodes = 3000;
+  /// Where the ladder's first two rungs share the contour (9 nodes per
+  /// panel; tolerance at least kSharedContourTolerance, phase at least
+  /// kNearResonanceMargin from resonance), their difference sees the blade
+  /// discretisation only, and the error estimate adds this allowance for the
+  /// contour's error, relative to max(1, max |l|): above the largest contour
+  /// error at 9 nodes measured against a 24-node contour on random cases
+  /// (tests/aero_ag/estimate_check.cpp, docs section 6).
+  static constexpr double kContourAllowance = 1e-8;
+  static constexpr double kSharedContourTolerance = 1e-6;
 
   const Options& options() const { return options_; }
 

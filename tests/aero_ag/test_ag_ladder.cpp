@@ -341,7 +341,7 @@ TEST(Plugin, DescriptorAndFactory) {
   const astromic::PluginEntry& entry = adamczyk_goldstein_entry();
   EXPECT_EQ(entry.descriptor.name, "adamczyk_goldstein");
   EXPECT_EQ(entry.descriptor.kind, astromic::PluginKind::aero_model);
-  EXPECT_EQ(entry.descriptor.version, "1.7.0");
+  EXPECT_EQ(entry.descriptor.version, "1.8.0");
   ASSERT_EQ(entry.descriptor.parameters.size(), 2u);
   EXPECT_EQ(entry.descriptor.parameters[0].name, "tolerance");
   EXPECT_EQ(entry.descriptor.parameters[1].name, "screening");

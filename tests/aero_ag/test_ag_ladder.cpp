@@ -86,11 +86,51 @@ TEST(Determinism, SameBitsOnColdAndWarmCachesAndEveryInstructionSet) {
   numerics::set_simd_level(best);
 }
 
+// At the default tolerance, away from resonance, the first two rungs share
+// the 9-node contour: the estimate is their (blade) difference plus the
+// contour allowance. The allowance must exceed the 9-node contour's own
+// error, checked here on the paper's tip and M 1.1 strips at phases on both
+// sides of the resonances against a 24-node contour (same blade mesh).
+TEST(Cascade, SharedContourEstimateIsBladeDifferencePlusAnAllowanceAboveTheContourError) {
+  auto rung = [](int nodes, double panel, int contour) {
+    Resolution r;
+    r.nodes_per_panel = nodes;
+    r.max_panel_length = panel;
+    r.contour_nodes = contour;
+    return r;
+  };
+  const AeroCase tip = make_case(1.43, 0.38, 0.84, 68.0, 90.0);
+  const AeroCoefficients got = SupersonicCascade(Options{1e-6}).evaluate(tip);
+  const AeroCoefficients second = SupersonicCascade::evaluate_at(tip, rung(7, 0.7, 9));
+  const AeroCoefficients first = SupersonicCascade::evaluate_at(tip, rung(6, 0.7, 9));
+  const double scale = std::max(1.0, max_abs(second));
+  EXPECT_EQ(got.l_hh, second.l_hh);
+  EXPECT_EQ(got.l_aa, second.l_aa);
+  EXPECT_NEAR(got.error_estimate,
+              max_diff(second, first) + SupersonicCascade::kContourAllowance * scale,
+              1e-12 * scale);
+  for (const AeroCase& base :
+       {make_case(1.43, 0.38, 0.84, 68.0, 0.0), make_case(1.1, 0.42, 0.66, 57.73, 0.0)}) {
+    for (double sigma : {-2.5, -1.0, 0.3, 1.6, 2.9}) {
+      AeroCase c = base;
+      c.ibpa_rad = sigma;
+      if (SupersonicCascade::resonance_margin(c) < SupersonicCascade::kNearResonanceMargin)
+        continue;
+      const AeroCoefficients nine = SupersonicCascade::evaluate_at(c, rung(7, 0.7, 9));
+      const AeroCoefficients fine = SupersonicCascade::evaluate_at(c, rung(7, 0.7, 24));
+      EXPECT_LT(max_diff(nine, fine),
+                0.1 * SupersonicCascade::kContourAllowance * std::max(1.0, max_abs(fine)))
+          << "mach " << c.mach << " sigma " << sigma;
+    }
+  }
+}
+
 // A low-supersonic strip that a flutter-boundary search met (the transonic
-// band's upper side, 0.30 rad from a resonance): the fourth rung's contour
-// (16 nodes) leaves 1.1e-6 of max |l|, so the ladder must go on rather than
-// throw. Checked against a much finer discretisation (20 blade nodes per
-// panel, panel 0.12, 30 contour nodes).
+// band's upper side, 0.30 rad from a resonance), where an earlier contour at
+// 16 nodes left 1.1e-6 of max |l|: the ladder must go on rather than throw,
+// and its result must be as good as its estimate. Checked against a much
+// finer discretisation (20 blade nodes per panel, panel 0.12, 30 contour
+// nodes).
 TEST(Cascade, LowSupersonicCaseNeedsTheFifthRung) {
   AeroCase c;
   c.mach = 1.1247954244901011;

@@ -127,9 +127,8 @@ AeroCoefficients SupersonicCascade::evaluate(const AeroCase& c) const {
     double panel;
     int contour;
   };
-  // The last two rungs are reached rarely (e.g. M 1.12, s/c 0.75, 62 deg, k 0.41,
-  // sigma 0.3 rad from a resonance: 16 contour nodes leave 1.1e-6 of max |l|,
-  // 20 leave 2e-8); they cost about 2x and 6x the fourth.
+  // The last two rungs are reached rarely (tight tolerances, near resonance);
+  // they cost about 2x and 6x the fourth.
   static constexpr Rung kLadder[] = {{6, 0.7, 8},    {7, 0.7, 9},    {9, 0.5, 12},
                                      {11, 0.35, 16}, {13, 0.25, 20}, {16, 0.18, 24}};
   const double tol = options_.tolerance;

@@ -263,10 +263,6 @@ bool pole_corrections(const CascadeGeometry& g, const FarContour& generic,
 void phase_weights(const FarContour& contour, double sigma, std::vector<Complex>& out);
 /// e^{s_n r_c} (rows: samples r_c, columns: nodes), for the shared contour.
 Eigen::MatrixXcd exponential_table(const FarContour& contour, const std::vector<double>& rc);
-/// The table times the weights without storing the table, with the bits of
-/// numerics::complex_multiply(exponential_table(contour, rc), weight).
-Eigen::VectorXcd exponential_table_times(const FarContour& contour, const std::vector<double>& rc,
-                                         const std::vector<Complex>& weight);
 /// K_far(r_c) = sum_n weight_n e^{s_n r_c}, for a contour used once.
 Eigen::VectorXcd exponential_sums(const FarContour& contour, const std::vector<Complex>& weight,
                                   const std::vector<double>& rc);

@@ -235,13 +235,9 @@ struct FarParts {
   std::vector<double> far_r;
   Eigen::MatrixXd far_cos;
   // The contour built without cascade poles, which serves every phase whose
-  // poles keep clear of it, and e^{s_n r_c} at its nodes (rows: samples r_c):
-  // the contour made when a phase first uses it, the table when a second
-  // phase does (the first takes the table's products without storing it:
-  // a strip evaluated at one phase, as in a frequency iteration, never pays
-  // for the table's stores and reads).
+  // poles keep clear of it, and e^{s_n r_c} at its nodes (rows: samples r_c);
+  // made when a phase first uses them.
   std::optional<FarContour> generic;
-  int generic_phases = 0;  // phases that used the shared contour so far
   Eigen::MatrixXcd far_exp;
   // K_far(r_c) of the last phase computed (every route gives the same bits
   // for the same phase, so reusing them changes no result).
@@ -583,15 +579,11 @@ Eigen::VectorXcd far_kernel_at_samples(const CascadeGeometry& g, const Resolutio
   const bool serves = res.share_contour && generic_contour_serves(g, *far.generic, poles);
   if (serves ||
       (res.share_contour && corrected && pole_corrections(g, *far.generic, poles, correction))) {
+    if (far.far_exp.size() == 0) far.far_exp = exponential_table(*far.generic, rc);
     phase_weights(*far.generic, g.sigma, weights);
-    if (far.generic_phases++ == 0) {
-      kc = exponential_table_times(*far.generic, rc, weights);
-    } else {
-      if (far.far_exp.size() == 0) far.far_exp = exponential_table(*far.generic, rc);
-      numerics::complex_multiply(nc, 1, static_cast<int>(weights.size()), 1.0, far.far_exp.data(),
-                                 nc, weights.data(), static_cast<int>(weights.size()), false,
-                                 kc.data(), nc);
-    }
+    numerics::complex_multiply(nc, 1, static_cast<int>(weights.size()), 1.0, far.far_exp.data(), nc,
+                               weights.data(), static_cast<int>(weights.size()), false, kc.data(),
+                               nc);
     if (!serves)
       for (std::size_t q = 0; q < poles.size(); ++q)
         for (int c = 0; c < nc; ++c) kc[c] += correction[q] * exp_finite(poles[q] * rc[c]);

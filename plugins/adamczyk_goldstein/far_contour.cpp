@@ -417,13 +417,7 @@ void phase_weights(const FarContour& contour, double sigma, std::vector<Complex>
 // phases), on a ray Im s is the same and half is real (the factors are real
 // exponentials). Each entry carries the rounding of two factors and one
 // product, a few ulp.
-// The table is made panel by panel: `emit(first, block)` receives the
-// columns first .. first + per_panel - 1 (block: nc x per_panel, column-major),
-// so that a phase used once can take them into its sum without storing the
-// table (exponential_table_times).
-namespace {
-template <class Emit>
-void exponential_panels(const FarContour& contour, const std::vector<double>& rc, Emit&& emit) {
+Eigen::MatrixXcd exponential_table(const FarContour& contour, const std::vector<double>& rc) {
   const int nc = static_cast<int>(rc.size());
   const int half_nc = (nc + 1) / 2;
   const Eigen::Index nodes = static_cast<Eigen::Index>(contour.s.size());
@@ -431,9 +425,7 @@ void exponential_panels(const FarContour& contour, const std::vector<double>& rc
   const int per_panel = static_cast<int>(nodes) / panels;
   const GaussRule& rule = gauss(per_panel);
   const int pairs = per_panel / 2;  // node m < pairs pairs with node per_panel - 1 - m
-  thread_local std::vector<Complex> block;
-  block.resize(static_cast<std::size_t>(nc) * per_panel);
-  Eigen::Index first = 0;
+  Eigen::MatrixXcd table(nc, nodes);
   // Per sample c < half_nc (split real and imaginary parts, so that the
   // loops over samples are vector loops): e^{eps r} and its reciprocal;
   // e^{+-mid r}; the local factor e^{half t_m r} (its reciprocal is its
@@ -453,7 +445,7 @@ void exponential_panels(const FarContour& contour, const std::vector<double>& rc
   // (a_re + i a_im)(b_re + i b_im) and (inv_re + i inv_im)(binv_re + i binv_im).
   auto write_pair = [&](Eigen::Index n, const double* b_re, const double* b_im,
                         const double* binv_re, const double* binv_im) {
-    Complex* column = block.data() + (n - first) * nc;
+    Complex* column = table.data() + n * nc;
     for (int c = 0; c < half_nc; ++c)
       column[c] = Complex(centre_re[c] * b_re[c] - centre_im[c] * b_im[c],
                           centre_re[c] * b_im[c] + centre_im[c] * b_re[c]);
@@ -465,7 +457,7 @@ void exponential_panels(const FarContour& contour, const std::vector<double>& rc
   };
   for (int p = 0; p < panels; ++p) {
     const Complex mid = contour.panel_mid[p], half = contour.panel_half[p];
-    first = static_cast<Eigen::Index>(p) * per_panel;
+    const int first = p * per_panel;
     const int kind = contour.kind[first];
     if (kind == 0) {
       for (int c = 0; c < half_nc; ++c) {
@@ -530,53 +522,8 @@ void exponential_panels(const FarContour& contour, const std::vector<double>& rc
       std::fill(local_im.begin(), local_im.end(), 0.0);
       write_pair(first + pairs, local_re.data(), local_im.data(), local_re.data(), local_im.data());
     }
-    emit(first, static_cast<const Complex*>(block.data()));
   }
-}
-}  // namespace
-
-Eigen::MatrixXcd exponential_table(const FarContour& contour, const std::vector<double>& rc) {
-  const int nc = static_cast<int>(rc.size());
-  const Eigen::Index nodes = static_cast<Eigen::Index>(contour.s.size());
-  const int per_panel = static_cast<int>(nodes) / static_cast<int>(contour.panel_mid.size());
-  Eigen::MatrixXcd table(nc, nodes);
-  exponential_panels(contour, rc, [&](Eigen::Index first, const Complex* block) {
-    std::copy(block, block + static_cast<std::size_t>(nc) * per_panel, table.data() + first * nc);
-  });
   return table;
-}
-
-// The table times the weights, column after column, each entry as
-// c + a re(w) + (a_im, a_re)(-im w, im w): the operations of
-// numerics::complex_multiply of the stored table with one column, in its
-// order, so the bits are those of that product (test
-// Determinism.SameBitsOnColdAndWarmCachesAndEveryInstructionSet: a strip's
-// first phase takes this route, later ones the stored table).
-Eigen::VectorXcd exponential_table_times(const FarContour& contour, const std::vector<double>& rc,
-                                         const std::vector<Complex>& weight) {
-  const int nc = static_cast<int>(rc.size());
-  const int per_panel =
-      static_cast<int>(contour.s.size()) / static_cast<int>(contour.panel_mid.size());
-  thread_local std::vector<double> acc_re, acc_im;
-  acc_re.assign(static_cast<std::size_t>(nc), 0.0);
-  acc_im.assign(static_cast<std::size_t>(nc), 0.0);
-  exponential_panels(contour, rc, [&](Eigen::Index first, const Complex* block) {
-    double* __restrict sum_re = acc_re.data();
-    double* __restrict sum_im = acc_im.data();
-    for (int m = 0; m < per_panel; ++m) {
-      const Complex w = weight[static_cast<std::size_t>(first + m)];
-      const double w_re = w.real(), w_im = w.imag(), w_im_neg = -w.imag();
-      const double* __restrict column = reinterpret_cast<const double*>(block + m * nc);
-      for (int c = 0; c < nc; ++c) {
-        const double a_re = column[2 * c], a_im = column[2 * c + 1];
-        sum_re[c] = sum_re[c] + a_re * w_re + a_im * w_im_neg;
-        sum_im[c] = sum_im[c] + a_im * w_re + a_re * w_im;
-      }
-    }
-  });
-  Eigen::VectorXcd kc(nc);
-  for (int c = 0; c < nc; ++c) kc[c] = Complex(acc_re[c], acc_im[c]);
-  return kc;
 }
 
 // K_far(r_c) = sum_n weight_n e^{s_n r_c} for a contour used once, by the

@@ -127,9 +127,8 @@ AeroCoefficients SupersonicCascade::evaluate(const AeroCase& c) const {
     double panel;
     int contour;
   };
-  // The last two rungs are reached rarely (e.g. M 1.12, s/c 0.75, 62 deg, k 0.41,
-  // sigma 0.3 rad from a resonance: 16 contour nodes leave 1.1e-6 of max |l|,
-  // 20 leave 2e-8); they cost about 2x and 6x the fourth.
+  // The last two rungs are reached rarely (tight tolerances, near resonance);
+  // they cost about 2x and 6x the fourth.
   static constexpr Rung kLadder[] = {{6, 0.7, 8},    {7, 0.7, 9},    {9, 0.5, 12},
                                      {11, 0.35, 16}, {13, 0.25, 20}, {16, 0.18, 24}};
   const double tol = options_.tolerance;
@@ -163,7 +162,15 @@ AeroCoefficients SupersonicCascade::evaluate(const AeroCase& c) const {
     }
     return out;
   };
-  AeroCoefficients prev = at(kLadder[0]);
+  // The first rung on the second one's contour (the far parts, and a
+  // phase's far-kernel samples, are then computed once for both), where the
+  // contour's error is far below the tolerance: its allowance is added to
+  // the estimate instead of a contour difference.
+  const bool share_contour =
+      !options_.screening && tol >= kSharedContourTolerance && margin >= kNearResonanceMargin;
+  Rung first = kLadder[0];
+  if (share_contour) first.contour = kLadder[1].contour;
+  AeroCoefficients prev = at(first);
   AeroCoefficients cur = prev;
   double err = 1e300;
   bool converged = false;
@@ -174,6 +181,7 @@ AeroCoefficients SupersonicCascade::evaluate(const AeroCase& c) const {
   for (std::size_t i = 1; i < std::size(kLadder) && !converged; ++i) {
     cur = at(kLadder[i]);
     err = max_abs_diff(cur, prev);
+    if (i == 1 && share_contour) err += kContourAllowance * std::max(1.0, max_abs(cur));
     converged = err <= tol * std::max(1.0, max_abs(cur));
     prev = cur;
   }

@@ -115,35 +115,34 @@ std::string miser_design(const std::string& design) {
 
 }  // namespace
 
+// The rows of design_runs.csv of the MISER-type `design` run by the CLI in
+// `dir` (results in dir/out; a test failure when the run fails).
+std::vector<std::map<std::string, std::string>> design_runs(const std::filesystem::path& dir,
+                                                            const std::string& design) {
+  astromic::testing::write_text(dir / "design.toml", miser_design(design));
+  const auto run = astromic::testing::run_cli("run design.toml -o out", dir);
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  std::cout << astromic::testing::read_text(dir / "out" / "design_runs.csv");
+  return read_csv(dir / "out" / "design_runs.csv");
+}
+
 TEST(MistuningDesign, MaxMarginIsVerifiedAndNeverWorseThanAlternate) {
   const auto dir = astromic::testing::fresh_dir("design_a");
-  astromic::testing::write_text(
-      dir / "design.toml",
-      miser_design(
-          "problem = \"max_margin\"\nparameter = \"frequency:torsion\"\n"
-          "delta_max = [0.02]\nrandom_starts = 1\nmax_evaluations = 15\nblade_types = 2\n"));
-  const auto run = astromic::testing::run_cli("run design.toml -o out", dir);
-  ASSERT_EQ(run.exit_code, 0) << run.err;
-  const std::string csv = astromic::testing::read_text(dir / "out" / "design_runs.csv");
-  std::cout << csv;
+  const auto rows =
+      design_runs(dir,
+                  "problem = \"max_margin\"\nparameter = \"frequency:torsion\"\n"
+                  "delta_max = [0.02]\nrandom_starts = 1\nmax_evaluations = 15\nblade_types = 2\n");
   // Every start: the verified run agrees with the optimiser's last value.
-  std::istringstream lines(csv);
-  std::string line;
-  std::getline(lines, line);
   int starts = 0;
   double alternate = 0.0, best = 1e300;
-  while (std::getline(lines, line)) {
-    std::vector<std::string> f;
-    std::stringstream cells(line);
-    for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
-    ASSERT_GE(f.size(), 9u);
-    if (f[8] == "discrete") {  // the best design with 2 blade types, verified
-      EXPECT_LT(std::stod(f[3]), std::stod(f[4]) + 1e-12);
+  for (const auto& row : rows) {
+    const double verified = std::stod(row.at("verified_worst_mu_bar"));
+    if (row.at("status") == "discrete") {  // the best design with 2 blade types, verified
+      EXPECT_LT(verified, std::stod(row.at("alternate_worst_mu_bar")) + 1e-12);
       continue;
     }
-    const double optimiser = std::stod(f[2]), verified = std::stod(f[3]);
-    alternate = std::stod(f[4]);
-    EXPECT_NEAR(optimiser, verified, 1e-6);
+    alternate = std::stod(row.at("alternate_worst_mu_bar"));
+    EXPECT_NEAR(std::stod(row.at("optimiser_worst_mu_bar")), verified, 1e-6);
     best = std::min(best, verified);
     ++starts;
   }
@@ -154,26 +153,15 @@ TEST(MistuningDesign, MaxMarginIsVerifiedAndNeverWorseThanAlternate) {
 }
 
 TEST(MistuningDesign, MinMistuningMeetsTheMarginWithLessThanTheAlternateBound) {
-  const auto dir = astromic::testing::fresh_dir("design_b");
-  astromic::testing::write_text(
-      dir / "design.toml",
-      miser_design("problem = \"min_mistuning\"\nparameter = \"frequency:torsion\"\n"
-                   "delta_max = [0.1]\nmargin = 1e-3\nrandom_starts = 0\nmax_evaluations = 20\n"));
-  const auto run = astromic::testing::run_cli("run design.toml -o out", dir);
-  ASSERT_EQ(run.exit_code, 0) << run.err;
-  const std::string csv = astromic::testing::read_text(dir / "out" / "design_runs.csv");
-  std::cout << csv;
-  std::istringstream lines(csv);
-  std::string line;
-  std::getline(lines, line);
-  std::getline(lines, line);
-  std::vector<std::string> f;
-  std::stringstream cells(line);
-  for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
-  ASSERT_GE(f.size(), 6u);
-  EXPECT_LE(std::stod(f[3]), -1e-3 + 1e-6) << "verified: every mode meets the margin";
-  EXPECT_LT(std::stod(f[5]), 0.1) << "smaller than the bound";
-  EXPECT_GT(std::stod(f[5]), 0.0);
+  const auto rows =
+      design_runs(astromic::testing::fresh_dir("design_b"),
+                  "problem = \"min_mistuning\"\nparameter = \"frequency:torsion\"\n"
+                  "delta_max = [0.1]\nmargin = 1e-3\nrandom_starts = 0\nmax_evaluations = 20\n");
+  ASSERT_FALSE(rows.empty());
+  EXPECT_LE(std::stod(rows[0].at("verified_worst_mu_bar")), -1e-3 + 1e-6)
+      << "verified: every mode meets the margin";
+  EXPECT_LT(std::stod(rows[0].at("size_max")), 0.1) << "smaller than the bound";
+  EXPECT_GT(std::stod(rows[0].at("size_max")), 0.0);
 }
 
 // The MISER-type cascade of 8 typical sections: at 2 % frequency mistuning

@@ -676,7 +676,15 @@ LineMap map_samples(const LineSpec& spec, const std::vector<Breakpoint>& breakpo
           kink = std::abs(sr - sl) * (b - a);
         }
       }
-      if (c >= 0.0 && sign_certain(fa, fb, b - a, 2.0 * c, floor + kink)) continue;
+      // Where the critical block changes between two unstable samples, the
+      // least stable mu_bar is the upper envelope of a falling and a rising
+      // block: it dips to where they cross, which the envelope's triples do
+      // not bound. Only a block that stays unstable throughout, or a
+      // bisection, settles such a pair.
+      const bool switching = fa > 0.0 && fb > 0.0 &&
+                             block_of(samples.at(a).critical.summary.ibpa_index) !=
+                                 block_of(samples.at(b).critical.summary.ibpa_index);
+      if (!switching && c >= 0.0 && sign_certain(fa, fb, b - a, 2.0 * c, floor + kink)) continue;
       if (fa > 0.0 && held_by_smooth_block(xs, i)) continue;
       bisect.push_back(0.5 * (a + b));
       bisect_near.push_back(near_resonance(a) || near_resonance(b));
@@ -750,7 +758,15 @@ LineMap map_samples(const LineSpec& spec, const std::vector<Breakpoint>& breakpo
       continue;
     }
     std::size_t k = i;
-    while (k + 1 < S.size() && S[k + 1].mu_bar > 0.0) ++k;
+    for (;;) {
+      while (k + 1 < S.size() && S[k + 1].mu_bar > 0.0) ++k;
+      // Stable samples within the sample error of zero (mu_bar_floor) do not
+      // end an interval that resumes after them: their sign is not known.
+      std::size_t g = k + 1;
+      while (g < S.size() && !(S[g].mu_bar > 0.0) && S[g].mu_bar > -spec.mu_floor) ++g;
+      if (g == k + 1 || g == S.size() || !(S[g].mu_bar > 0.0)) break;
+      k = g;
+    }
     UnstableInterval iv;
     iv.start = S[i].x;
     iv.end = S[k].x;

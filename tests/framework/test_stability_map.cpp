@@ -591,3 +591,57 @@ TEST(StabilityMapHeldPair, ANotchAtTheHoldingBlocksOwnResonanceIsFound) {
       EXPECT_NEAR(map.intervals[1].start, kNotch + 4.0 / 3.0, 1e-3 * kNotch);
     }
 }
+
+namespace {
+
+// Two blocks crossing inside an unstable region: phase 2 falls through zero
+// at 500 (slope -1e-4 per unit x), phase 9 rises through zero at 500 +
+// `gap` (slope +1e-4): the least stable mu_bar, their upper envelope, dips
+// to -0.5e-4 gap at 500 + gap / 2 and is unstable on either side.
+MapSample crossing_blocks(double x, double gap) {
+  MapSample s;
+  s.x = x;
+  analyses::CascadeMode falling, rising;
+  falling.summary.mu_bar = -1e-4 * (x - 500.0);
+  falling.summary.ibpa_index = 2;
+  rising.summary.mu_bar = 1e-4 * (x - 500.0 - gap);
+  rising.summary.ibpa_index = 9;
+  s.critical = falling.summary.mu_bar >= rising.summary.mu_bar ? falling : rising;
+  s.mu_bar = s.critical.summary.mu_bar;
+  s.least_stable = {s.critical};
+  s.strip_models = {"m"};
+  s.strip_span = {1.0};
+  return s;
+}
+
+}  // namespace
+
+// A stable notch 4 units wide where the critical block changes is found
+// for any scan (a notch of 2 units, which the envelope's triples certify
+// over at scan 20 unless the change of critical block forbids it, is in the
+// next test).
+TEST(StabilityMapCrossing, ANotchWhereTheCriticalBlockChangesIsFoundForAnyScan) {
+  for (int scan : {6, 20, 80}) {
+    const LineMap map =
+        analyses::map_samples(line(scan), {}, 28, [](double x) { return crossing_blocks(x, 4.0); });
+    ASSERT_EQ(map.intervals.size(), 2u) << "scan " << scan;
+    EXPECT_NEAR(map.intervals[0].end, 500.0, 0.6) << "scan " << scan;
+    EXPECT_NEAR(map.intervals[1].start, 504.0, 0.6) << "scan " << scan;
+  }
+}
+
+// Stable samples within the sample error of zero (mu_bar_floor) do not end
+// an interval: a notch of -1e-5 (gap 0.2, envelope -1e-5 at its middle) is
+// one interval with its sides; a notch of -1e-4 (gap 2) is two. (Without
+// the two rules the first is two intervals at scan 6 and the second one
+// interval at scan 20.)
+TEST(StabilityMapCrossing, ANotchWithinTheSampleErrorDoesNotSplitAnInterval) {
+  for (int scan : {6, 20, 80}) {
+    const LineMap shallow =
+        analyses::map_samples(line(scan), {}, 28, [](double x) { return crossing_blocks(x, 0.2); });
+    EXPECT_EQ(shallow.intervals.size(), 1u) << "scan " << scan;
+    const LineMap deep =
+        analyses::map_samples(line(scan), {}, 28, [](double x) { return crossing_blocks(x, 2.0); });
+    EXPECT_EQ(deep.intervals.size(), 2u) << "scan " << scan;
+  }
+}

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "analyses/flutter_boundary_first_crossing.hpp"
+#include "closed_form_samples.hpp"
 #include "test_support.hpp"
 
 using namespace astromic;
@@ -40,22 +41,12 @@ LineSpec spec_with(int scan_points) {
 // Phase 2 carries the smooth background plus `bump`; phase 6 a spike that is
 // positive for |x - spike_at| < spike_half_width (0 width: no spike).
 MapSample sample_of(double x, double bump, double spike_at, double spike_half_width) {
-  MapSample s;
-  s.x = x;
-  analyses::CascadeMode smooth, spike;
-  smooth.summary.ibpa_index = 2;
-  smooth.summary.mu_bar = 1e-5 * (x - kSustainedOnset) + bump;
-  spike.summary.ibpa_index = 6;
-  spike.summary.mu_bar =
+  const double spike =
       spike_half_width > 0.0
           ? -2e-3 + 4e-3 * std::max(0.0, 1.0 - std::abs(x - spike_at) / (2.0 * spike_half_width))
           : -1.0;
-  s.critical = smooth.summary.mu_bar >= spike.summary.mu_bar ? smooth : spike;
-  s.mu_bar = s.critical.summary.mu_bar;
-  s.least_stable = {s.critical};
-  s.strip_models = {"one model"};
-  s.strip_span = {1.0};
-  return s;
+  return astromic::testing::two_phase_sample(x, 2, 1e-5 * (x - kSustainedOnset) + bump, 6, spike,
+                                             "one model");
 }
 
 double first_crossing_at(const LineMap& map) {

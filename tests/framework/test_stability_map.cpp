@@ -16,6 +16,7 @@
 
 #include "analyses/analysis.hpp"
 #include "analyses/stability_map.hpp"
+#include "closed_form_samples.hpp"
 #include "loader/builtin_plugins.hpp"
 #include "test_support.hpp"
 
@@ -36,19 +37,7 @@ MapSample two_modes(double x, double hump_height) {
   const double smooth = 1e-4 * (x - kOnset) + (1e-4 * (kOnset - 550.0) + hump_height) *
                                                   std::exp(-std::pow((x - 550.0) / 2.0, 2));
   const double spike = -2e-3 + 4e-3 * std::max(0.0, 1.0 - std::abs(x - kResonance) / 0.6);
-  MapSample s;
-  s.x = x;
-  analyses::CascadeMode a, b;
-  a.summary.mu_bar = smooth;
-  a.summary.ibpa_index = 2;
-  b.summary.mu_bar = spike;
-  b.summary.ibpa_index = 6;
-  s.critical = smooth >= spike ? a : b;
-  s.mu_bar = s.critical.summary.mu_bar;
-  s.least_stable = {s.critical};
-  s.strip_models = {"m"};
-  s.strip_span = {1.0};
-  return s;
+  return astromic::testing::two_phase_sample(x, 2, smooth, 6, spike);
 }
 
 LineSpec line(int scan_points) {
@@ -599,19 +588,8 @@ namespace {
 // `gap` (slope +1e-4): the least stable mu_bar, their upper envelope, dips
 // to -0.5e-4 gap at 500 + gap / 2 and is unstable on either side.
 MapSample crossing_blocks(double x, double gap) {
-  MapSample s;
-  s.x = x;
-  analyses::CascadeMode falling, rising;
-  falling.summary.mu_bar = -1e-4 * (x - 500.0);
-  falling.summary.ibpa_index = 2;
-  rising.summary.mu_bar = 1e-4 * (x - 500.0 - gap);
-  rising.summary.ibpa_index = 9;
-  s.critical = falling.summary.mu_bar >= rising.summary.mu_bar ? falling : rising;
-  s.mu_bar = s.critical.summary.mu_bar;
-  s.least_stable = {s.critical};
-  s.strip_models = {"m"};
-  s.strip_span = {1.0};
-  return s;
+  return astromic::testing::two_phase_sample(x, 2, -1e-4 * (x - 500.0), 9,
+                                             1e-4 * (x - 500.0 - gap));
 }
 
 }  // namespace

@@ -44,6 +44,20 @@ bool sign_certain(double fa, double fb, double h, double c, double floor) {
   return peak < 0.0;
 }
 
+// |mu''| from three samples (x0, y0), (x1, y1), (x2, y2): twice the second
+// divided difference, less what a sample error `floor` alone can make of
+// three evenly spread samples. A lopsided triple (one gap under a quarter
+// of the other, e.g. next to a root bracket) is taken at face value, since
+// discounting would blind it to a narrow hump beside the bracket.
+double triple_curvature(double x0, double y0, double x1, double y1, double x2, double y2,
+                        double floor) {
+  const double h1 = x1 - x0, h2 = x2 - x1;
+  const double dd = 2.0 * ((y2 - y1) / h2 - (y1 - y0) / h1) / (h1 + h2);
+  if (std::min(h1, h2) < 0.25 * std::max(h1, h2)) return std::abs(dd);
+  const double noise = 8.0 * floor / (std::min(h1, h2) * (h1 + h2));
+  return std::max(0.0, std::abs(dd) - noise);
+}
+
 }  // namespace
 
 MapSample map_detail::solve_sample(const model::Study& study, const LineSpec& spec, double x,
@@ -584,12 +598,7 @@ LineMap map_samples(const LineSpec& spec, const std::vector<Breakpoint>& breakpo
         if (!p0 || !p2 || !block_smooth_on(q, p0->x, p2->x)) continue;
         const double y0 = block_value(*p0, q), y1 = block_value(*p1, q), y2 = block_value(*p2, q);
         if (!std::isfinite(y0) || !std::isfinite(y2)) continue;
-        const double h1 = p1->x - p0->x, h2 = p2->x - p1->x;
-        const double dd = 2.0 * ((y2 - y1) / h2 - (y1 - y0) / h1) / (h1 + h2);
-        const double noise = 8.0 * floor / (std::min(h1, h2) * (h1 + h2));
-        c = std::max(c, std::min(h1, h2) < 0.25 * std::max(h1, h2)
-                            ? std::abs(dd)
-                            : std::max(0.0, std::abs(dd) - noise));
+        c = std::max(c, triple_curvature(p0->x, y0, p1->x, y1, p2->x, y2, floor));
       }
       if (c >= 0.0 && sign_certain(ya, yb, h, 2.0 * c, floor)) return true;
     }
@@ -611,15 +620,7 @@ LineMap map_samples(const LineSpec& spec, const std::vector<Breakpoint>& breakpo
       if (!same_segment(u - 1, u + 1)) return -1.0;
       if (near_resonance(xs[u - 1]) || near_resonance(xs[u]) || near_resonance(xs[u + 1]))
         return -1.0;
-      const double h1 = xs[u] - xs[u - 1], h2 = xs[u + 1] - xs[u];
-      const double dd = 2.0 * ((mu(u + 1) - mu(u)) / h2 - (mu(u) - mu(u - 1)) / h1) / (h1 + h2);
-      // What the sample error alone can make of three evenly spread samples
-      // is discounted; a lopsided triple (one gap under a quarter of the
-      // other, e.g. next to a root bracket) is taken at face value, since
-      // discounting would blind it to a narrow hump beside the bracket.
-      const double noise = 8.0 * floor / (std::min(h1, h2) * (h1 + h2));
-      if (std::min(h1, h2) < 0.25 * std::max(h1, h2)) return std::abs(dd);
-      return std::max(0.0, std::abs(dd) - noise);
+      return triple_curvature(xs[u - 1], mu(u - 1), xs[u], mu(u), xs[u + 1], mu(u + 1), floor);
     };
     auto slope = [&](long i) {  // of the pair (i, i+1) inside one segment, else NaN
       if (i < 0 || i + 1 >= static_cast<long>(xs.size())) return std::nan("");
